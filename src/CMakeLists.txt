@@ -1,0 +1,23 @@
+# The library: everything but main(), so tests and benchmarks link the same code as the CLI.
+add_library(sabench_lib STATIC
+  util/config.cpp
+  util/png.cpp
+  robot/scene.cpp
+  robot/arm.cpp
+  render/offscreen.cpp
+)
+target_include_directories(sabench_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(sabench_lib PRIVATE ${SABENCH_WARNINGS})
+target_compile_definitions(sabench_lib PUBLIC SABENCH_SCENE_DIR="${SABENCH_SCENE_DIR}")
+target_link_libraries(sabench_lib PUBLIC
+  mujoco::mujoco Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PNG::PNG PkgConfig::IPOPT PkgConfig::OSMESA)
+
+add_executable(sabench
+  cli/main.cpp
+  cli/cmd_render.cpp
+)
+target_compile_options(sabench PRIVATE ${SABENCH_WARNINGS})
+target_link_libraries(sabench PRIVATE sabench_lib CLI11::CLI11)
+# The binary lives at build/sabench, as the README says.
+set_target_properties(sabench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
