@@ -37,6 +37,7 @@ set(SABENCH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-co
 set(SABENCH_SCENE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/scenes")
 
 add_subdirectory(src)
+add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)

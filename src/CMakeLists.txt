@@ -5,6 +5,15 @@ add_library(sabench_lib STATIC
   robot/scene.cpp
   robot/arm.cpp
   render/offscreen.cpp
+  core/frame.cpp
+  core/problem.cpp
+  core/solver.cpp
+  core/solver_ipopt.cpp
+  core/history.cpp
+  core/modulation.cpp
+  core/mode.cpp
+  spray/spray_task.cpp
+  grasp/grasp_task.cpp
 )
 target_include_directories(sabench_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(sabench_lib PRIVATE ${SABENCH_WARNINGS})
@@ -15,6 +24,7 @@ target_link_libraries(sabench_lib PUBLIC
 
 add_executable(sabench
   cli/main.cpp
+  cli/common.cpp
   cli/cmd_render.cpp
 )
 target_compile_options(sabench PRIVATE ${SABENCH_WARNINGS})

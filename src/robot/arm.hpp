@@ -32,10 +32,11 @@ struct Arm {
   Vec7 q_min, q_max;                    // position limits (rad), from the joint ranges
   Vec7 v_max;                           // velocity limits (rad/s), custom numeric "lwr_velocity_limit"
   int base_body = -1;                   // body "lwr_base": the DH frame 0
+  int flange = -1;                      // site "flange": the DH flange frame
 };
 
-// Reads the arm from a scene. Throws InputError when a joint, the base body or the velocity limits
-// are missing, or a joint is not a limited hinge.
+// Reads the arm from a scene. Throws InputError when a joint, the base body, the flange site or the
+// velocity limits are missing, or a joint is not a limited hinge.
 Arm arm_make(const mjModel* m);
 
 // Mutable workspace for kinematics at trial states, separate from the simulation's mjData so the

@@ -1,0 +1,41 @@
+// sabench: headless benchmark harness for shared autonomy. One subcommand per job; the exit codes
+// are those of util/error.hpp (0 ok, 1 runtime failure, 2 bad usage or input).
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+#include <mujoco/mujoco.h>
+
+#include "cli/common.hpp"
+#include "util/error.hpp"
+
+namespace {
+
+// MuJoCo reports errors through a callback that exits by default; turn them into exceptions so
+// the caller can name the input that caused them.
+void mujoco_error(const char* msg) { throw sa::RuntimeError(std::string("MuJoCo: ") + msg); }
+void mujoco_warning(const char* msg) { std::fprintf(stderr, "sabench: MuJoCo warning: %s\n", msg); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  mju_user_error = mujoco_error;
+  mju_user_warning = mujoco_warning;
+
+  CLI::App app{"sabench: benchmark harness for shared autonomy (Mower et al., RO-MAN 2019)"};
+  app.require_subcommand(1);
+  sa::add_render_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? sa::kExitOk : sa::kExitUsage;
+  } catch (const sa::InputError& e) {
+    std::fprintf(stderr, "sabench: error: %s\n", e.what());
+    return sa::kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sabench: error: %s\n", e.what());
+    return sa::kExitRuntime;
+  }
+  return sa::kExitOk;
+}

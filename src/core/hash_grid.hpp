@@ -1,0 +1,48 @@
+#pragma once
+// A uniform hash grid over 3-D points for radius queries, with O(1) insertion: the history grows by
+// one point a cycle, which a static kd-tree would have to rebuild for.
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "robot/arm.hpp"
+
+namespace sa {
+
+class HashGrid {
+ public:
+  explicit HashGrid(double cell = 0.05) : cell_(cell) {}
+
+  double cell() const { return cell_; }
+  void clear() { cells_.clear(); }
+  void insert(const Vec3& p, int index) { cells_[key(coord(p.x()), coord(p.y()), coord(p.z()))].push_back(index); }
+
+  // Calls f(index) for every point index in the cells overlapping the ball (c, radius): a superset
+  // of the points within radius; the caller tests the distance.
+  template <class F>
+  void for_each_candidate(const Vec3& c, double radius, F&& f) const {
+    const int64_t x0 = coord(c.x() - radius), x1 = coord(c.x() + radius);
+    const int64_t y0 = coord(c.y() - radius), y1 = coord(c.y() + radius);
+    const int64_t z0 = coord(c.z() - radius), z1 = coord(c.z() + radius);
+    for (int64_t x = x0; x <= x1; ++x)
+      for (int64_t y = y0; y <= y1; ++y)
+        for (int64_t z = z0; z <= z1; ++z)
+          if (auto it = cells_.find(key(x, y, z)); it != cells_.end())
+            for (int i : it->second) f(i);
+  }
+
+ private:
+  int64_t coord(double v) const { return static_cast<int64_t>(std::floor(v / cell_)); }
+  static uint64_t key(int64_t x, int64_t y, int64_t z) {
+    // 21 bits per axis: +-1e6 cells, i.e. +-50 km at 5 cm cells.
+    const auto u = [](int64_t v) { return static_cast<uint64_t>(v) & 0x1FFFFF; };
+    return u(x) | (u(y) << 21) | (u(z) << 42);
+  }
+
+  double cell_;
+  std::unordered_map<uint64_t, std::vector<int>> cells_;
+};
+
+}  // namespace sa

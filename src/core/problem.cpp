@@ -1,0 +1,67 @@
+#include "core/problem.hpp"
+
+namespace sa {
+
+Problem::Problem(const Arm& arm, int eff_site)
+    : arm_(arm), kin_(arm_kin_make(arm)), site_(eff_site), lo_(arm.q_min), hi_(arm.q_max) {}
+
+void Problem::add_cost(const Term& t, double rho) {
+  if (rho > 0) costs_.push_back({&t, rho});
+  int rows = 0;
+  for (const auto& c : costs_) rows = std::max(rows, c.term->dim());
+  phi_.resize(rows);
+  J_.resize(rows, kArmDof);
+}
+
+void Problem::add_constraint(const Term& t) { constraints_.push_back(&t); }
+
+void Problem::set_bounds(const Vec7& x_prev, double dt) {
+  lo_ = arm_.q_min.cwiseMax(x_prev - arm_.v_max * dt);
+  hi_ = arm_.q_max.cwiseMin(x_prev + arm_.v_max * dt);
+  evaluated_ = false;
+}
+
+void Problem::prepare() {
+  m_ = 0;
+  for (const Term* t : constraints_) m_ += t->dim();
+  if (g_.size() < m_) {
+    const Eigen::Index cap = std::max<Eigen::Index>(m_, 2 * g_.size());
+    g_.resize(cap);
+    g_jac_.resize(cap, kArmDof);
+  }
+  evaluated_ = false;  // goals changed
+}
+
+void Problem::eval(const Vec7& x) {
+  if (evaluated_ && x == frame_.x) return;
+  eff_frame_eval(arm_, kin_, site_, x, frame_);
+  cost_ = 0;
+  grad_.setZero();
+  hess_.setZero();
+  for (const auto& [term, rho] : costs_) {
+    const int n = term->dim();
+    auto phi = phi_.head(n);
+    auto J = J_.topRows(n);
+    term->eval(frame_, phi, J);
+    cost_ += rho * phi.squaredNorm();
+    grad_.noalias() += 2 * rho * J.transpose() * phi;
+    hess_.noalias() += 2 * rho * J.transpose() * J;
+  }
+  int row = 0;
+  for (const Term* term : constraints_) {
+    const int n = term->dim();
+    term->eval(frame_, g_.segment(row, n), g_jac_.middleRows(row, n));
+    row += n;
+  }
+  evaluated_ = true;
+}
+
+double Problem::violation() const {
+  double v = 0;
+  if (m_ > 0) v = std::max(v, g_.head(m_).maxCoeff());
+  v = std::max(v, (lo_ - frame_.x).maxCoeff());
+  v = std::max(v, (frame_.x - hi_).maxCoeff());
+  return v;
+}
+
+}  // namespace sa

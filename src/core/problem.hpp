@@ -1,0 +1,73 @@
+#pragma once
+// The per-cycle problem (2) with cost (6):
+//   x_{t+1} = argmin_x  sum_i rho_i ||phi_i(x)||^2   s.t.  c_j(x) <= 0,  lo <= x <= hi,
+// where lo/hi combine the joint position limits with the per-cycle velocity limit
+// |x - x_t| <= v_max dt. Every term reads one shared EffFrame per iterate.
+//
+// Derivatives are analytic: gradient 2 sum rho J^T phi; Hessian Gauss-Newton, 2 sum rho J^T J.
+// Constraint curvature is left out of the Lagrangian Hessian (the Gauss-Newton/SQP choice): the
+// constraints here are quadratic in the effector-frame point, their exact curvature is indefinite
+// and would only make the solver regularise, while the cost Hessian already is positive definite
+// with MotionSmooth or Nominal on.
+#include <vector>
+
+#include "core/term.hpp"
+
+namespace sa {
+
+using Mat7 = Eigen::Matrix<double, kArmDof, kArmDof>;
+
+class Problem {
+ public:
+  // Terms are owned by the caller and outlive the problem; their goals may change between solves.
+  Problem(const Arm& arm, int eff_site);
+
+  // rho <= 0 turns the term off.
+  void add_cost(const Term& t, double rho);
+  void add_constraint(const Term& t);
+
+  // Bounds for this cycle: position limits intersected with x_prev +- v_max dt.
+  void set_bounds(const Vec7& x_prev, double dt);
+  const Vec7& lo() const { return lo_; }
+  const Vec7& hi() const { return hi_; }
+
+  // Call after the goals were set and before solving: sizes the constraint buffers. Grows
+  // capacity geometrically, so the hot loop allocates only when the history outgrows it.
+  void prepare();
+  int n_constraints() const { return m_; }
+
+  // Evaluates kinematics once and every term at x; repeated calls at the same x are free.
+  void eval(const Vec7& x);
+  double cost() const { return cost_; }
+  const Vec7& gradient() const { return grad_; }
+  const Mat7& hessian() const { return hess_; }  // Gauss-Newton, of the cost only
+  Eigen::Ref<const VecX> g() const { return g_.head(m_); }
+  Eigen::Ref<const TermJac> g_jac() const { return g_jac_.topRows(m_); }
+  double violation() const;  // max(0, max_j c_j(x)) at the last eval
+
+  const EffFrame& frame() const { return frame_; }
+  const Arm& arm() const { return arm_; }
+
+ private:
+  struct Weighted {
+    const Term* term;
+    double rho;
+  };
+  const Arm& arm_;
+  ArmKin kin_;
+  int site_;
+  std::vector<Weighted> costs_;
+  std::vector<const Term*> constraints_;
+  Vec7 lo_, hi_;
+
+  EffFrame frame_;
+  bool evaluated_ = false;
+  double cost_ = 0;
+  Vec7 grad_;
+  Mat7 hess_;
+  int m_ = 0;
+  VecX phi_, g_;      // scratch residuals, constraint values (capacity >= m_)
+  TermJac J_, g_jac_; // scratch Jacobian, constraint Jacobian
+};
+
+}  // namespace sa

@@ -1,0 +1,253 @@
+// Ipopt backend (Debian's 3.11.9 with MUMPS). Exact-Hessian mode fed with the problem's
+// Gauss-Newton Hessian: limited-memory BFGS was measured about 10x slower here
+// (reference-facts.md). Primal and dual warm start from the previous cycle.
+#include <time.h>
+
+#include <cmath>
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+#include "core/solver.hpp"
+#include "util/error.hpp"
+
+namespace sa {
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Adapts a Problem to Ipopt's TNLP for one solve.
+class Nlp final : public Ipopt::TNLP {
+ public:
+  Problem* p = nullptr;
+  Vec7 x0;
+  // Warm start: multipliers of the previous solve (constraints keep their order, new ones last).
+  Vec7 z_l, z_u;
+  VecX lambda;
+  int lambda_n = 0;
+  bool have_duals = false;
+  // Result.
+  Vec7 x;
+  Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
+  // Thread-CPU deadline (Ipopt 3.11's own max_cpu_time counts every thread of the process).
+  double deadline = 0;
+  bool timed_out = false;
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+    n = kArmDof;
+    m = p->n_constraints();
+    nnz_jac = m * kArmDof;
+    nnz_h = kArmDof * (kArmDof + 1) / 2;
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
+    for (Index i = 0; i < n; ++i) {
+      x_l[i] = p->lo()[i];
+      x_u[i] = p->hi()[i];
+    }
+    for (Index j = 0; j < m; ++j) {
+      g_l[j] = -2e19;  // below nlp_lower_bound_inf: no lower bound
+      g_u[j] = 0;
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool, Number* xs, bool init_z, Number* zl, Number* zu, Index m,
+                          bool init_lambda, Number* lam) override {
+    for (Index i = 0; i < n; ++i) xs[i] = std::clamp(x0[i], p->lo()[i], p->hi()[i]);
+    if (init_z)
+      for (Index i = 0; i < n; ++i) {
+        zl[i] = z_l[i];
+        zu[i] = z_u[i];
+      }
+    if (init_lambda)
+      for (Index j = 0; j < m; ++j) lam[j] = j < lambda_n ? lambda[j] : 0.0;
+    return true;
+  }
+
+  bool eval_f(Index, const Number* xs, bool, Number& f) override {
+    p->eval(Eigen::Map<const Vec7>(xs));
+    f = p->cost();
+    return std::isfinite(f);
+  }
+
+  bool eval_grad_f(Index, const Number* xs, bool, Number* g) override {
+    p->eval(Eigen::Map<const Vec7>(xs));
+    Eigen::Map<Vec7>{g} = p->gradient();
+    return true;
+  }
+
+  bool eval_g(Index, const Number* xs, bool, Index m, Number* g) override {
+    p->eval(Eigen::Map<const Vec7>(xs));
+    Eigen::Map<VecX>{g, m} = p->g();
+    return true;
+  }
+
+  bool eval_jac_g(Index, const Number* xs, bool, Index m, Index, Index* rows, Index* cols,
+                  Number* values) override {
+    if (!values) {
+      for (Index j = 0, k = 0; j < m; ++j)
+        for (Index i = 0; i < kArmDof; ++i, ++k) {
+          rows[k] = j;
+          cols[k] = i;
+        }
+      return true;
+    }
+    p->eval(Eigen::Map<const Vec7>(xs));
+    Eigen::Map<TermJac>{values, m, kArmDof} = p->g_jac();  // row-major, as the structure above
+    return true;
+  }
+
+  bool eval_h(Index, const Number* xs, bool, Number sigma, Index, const Number*, bool, Index,
+              Index* rows, Index* cols, Number* values) override {
+    Index k = 0;
+    if (!values) {
+      for (Index r = 0; r < kArmDof; ++r)
+        for (Index c = 0; c <= r; ++c, ++k) {
+          rows[k] = r;
+          cols[k] = c;
+        }
+      return true;
+    }
+    p->eval(Eigen::Map<const Vec7>(xs));
+    const Mat7& H = p->hessian();
+    for (Index r = 0; r < kArmDof; ++r)
+      for (Index c = 0; c <= r; ++c) values[k++] = sigma * H(r, c);
+    return true;
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    timed_out = thread_cpu_seconds() > deadline;
+    return !timed_out;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn st, Index n, const Number* xs, const Number* zl,
+                         const Number* zu, Index m, const Number*, const Number* lam, Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    status = st;
+    x = Eigen::Map<const Vec7>(xs);
+    if (st == Ipopt::SUCCESS || st == Ipopt::STOP_AT_ACCEPTABLE_POINT) {
+      for (Index i = 0; i < n; ++i) {
+        z_l[i] = zl[i];
+        z_u[i] = zu[i];
+      }
+      if (lambda.size() < m) lambda.resize(std::max<Index>(m, 2 * static_cast<Index>(lambda.size())));
+      for (Index j = 0; j < m; ++j) lambda[j] = lam[j];
+      lambda_n = m;
+      have_duals = true;
+    }
+  }
+};
+
+const char* status_word(Ipopt::ApplicationReturnStatus s, bool timed_out) {
+  if (timed_out) return "time_limit";
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "success";
+    case Ipopt::Solved_To_Acceptable_Level: return "acceptable";
+    case Ipopt::Infeasible_Problem_Detected: return "infeasible";
+    case Ipopt::Maximum_Iterations_Exceeded: return "max_iter";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "time_limit";
+    case Ipopt::Restoration_Failed: return "restoration_failed";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "step_too_small";
+    case Ipopt::Diverging_Iterates: return "diverging";
+    case Ipopt::Error_In_Step_Computation: return "step_error";
+    case Ipopt::Invalid_Number_Detected: return "invalid_number";
+    default: return "error";
+  }
+}
+
+class IpoptSolver final : public Solver {
+ public:
+  IpoptSolver(const SolverLimits& limits, Config& c) : limits_(limits), nlp_(new Nlp) {
+    app_ = IpoptApplicationFactory();
+    auto& o = *app_->Options();
+    // Defaults; each can be overridden from the config as ipopt.<name>.
+    o.SetStringValue("sb", "yes");  // no banner
+    o.SetIntegerValue("print_level", 0);
+    o.SetStringValue("hessian_approximation", "exact");  // our Gauss-Newton Hessian
+    o.SetIntegerValue("max_iter", limits.max_iter);
+    o.SetNumericValue("tol", 1e-6);
+    // Warm start from the previous cycle: start close to the solution, so small mu and pushes.
+    o.SetNumericValue("mu_init", 1e-4);
+    o.SetNumericValue("warm_start_bound_push", 1e-6);
+    o.SetNumericValue("warm_start_mult_bound_push", 1e-6);
+    o.SetNumericValue("bound_push", 1e-6);
+    o.SetNumericValue("bound_frac", 1e-6);
+    for (const auto& [name, value] : c.section("ipopt")) set_option(c, name, value);
+    if (app_->Initialize() != Ipopt::Solve_Succeeded)
+      throw InputError("Ipopt failed to initialise with the given ipopt.* options");
+  }
+
+  const char* name() const override { return "ipopt"; }
+
+  // ipopt.<name> = value from the config, checked against Ipopt's registered options.
+  void set_option(const Config& c, const std::string& name, toml::node_view<const toml::node> value) {
+    const std::string where = c.origin("ipopt." + name) + ": key 'ipopt." + name + "': ";
+    const auto reg = app_->RegOptions()->GetOption(name);
+    if (!Ipopt::IsValid(reg)) throw InputError(where + "not an Ipopt option");
+    auto& o = *app_->Options();
+    bool ok = false;
+    switch (reg->Type()) {
+      case Ipopt::OT_String:
+        if (auto s = value.value_exact<std::string>()) ok = o.SetStringValue(name, *s);
+        if (!ok) throw InputError(where + "expected one of Ipopt's string values for this option");
+        break;
+      case Ipopt::OT_Integer:
+        if (auto i = value.value_exact<int64_t>()) ok = o.SetIntegerValue(name, static_cast<Index>(*i));
+        if (!ok) throw InputError(where + "expected an integer in the option's range");
+        break;
+      default:
+        if (auto d = value.value<double>()) ok = std::isfinite(*d) && o.SetNumericValue(name, *d);
+        if (!ok) throw InputError(where + "expected a number in the option's range");
+    }
+  }
+
+  void reset() override { nlp_->have_duals = false; nlp_->lambda_n = 0; }
+
+  SolveStats solve(Problem& p, Vec7& x) override {
+    p.prepare();
+    nlp_->p = &p;
+    nlp_->x0 = x;
+    nlp_->timed_out = false;
+    nlp_->deadline = thread_cpu_seconds() + limits_.time_limit;
+    app_->Options()->SetStringValue("warm_start_init_point", nlp_->have_duals ? "yes" : "no");
+    const Ipopt::ApplicationReturnStatus st = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(nlp_));
+
+    SolveStats s;
+    s.status = status_word(st, nlp_->timed_out);
+    s.ok = !nlp_->timed_out && (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level);
+    if (Ipopt::IsValid(app_->Statistics())) s.iterations = app_->Statistics()->IterationCount();
+    if (nlp_->status != Ipopt::INTERNAL_ERROR) x = nlp_->x;
+    p.eval(x);
+    s.cost = p.cost();
+    s.violation = p.violation();
+    s.ok = s.ok && x.allFinite();
+    return s;
+  }
+
+ private:
+  SolverLimits limits_;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  Ipopt::SmartPtr<Nlp> nlp_;
+};
+
+}  // namespace
+
+std::unique_ptr<Solver> ipopt_solver_make(const SolverLimits& limits, Config& c) {
+  return std::make_unique<IpoptSolver>(limits, c);
+}
+
+}  // namespace sa

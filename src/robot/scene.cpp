@@ -1,0 +1,80 @@
+#include "robot/scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "util/error.hpp"
+
+namespace sa {
+
+namespace fs = std::filesystem;
+
+std::string scene_path(const std::string& name_or_path) {
+  if (fs::is_regular_file(name_or_path)) return name_or_path;
+  for (const std::string& candidate :
+       {std::string(SABENCH_SCENE_DIR) + "/" + name_or_path,
+        std::string(SABENCH_SCENE_DIR) + "/" + name_or_path + ".xml"}) {
+    if (fs::is_regular_file(candidate)) return candidate;
+  }
+  throw InputError("scene '" + name_or_path + "': no such file (nor in " + SABENCH_SCENE_DIR +
+                   "/); expected an MJCF .xml path or a scene name such as 'grasp' or 'spray'");
+}
+
+ModelPtr scene_load(const std::string& name_or_path) {
+  const std::string path = scene_path(name_or_path);
+  char error[1000] = "";
+  ModelPtr m(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
+  if (!m) {
+    std::string msg(error);
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    throw InputError("scene '" + path + "': not a valid MJCF model: " + msg);
+  }
+  return m;
+}
+
+DataPtr data_make(const mjModel* m) {
+  DataPtr d(mj_makeData(m));
+  if (!d) throw RuntimeError("mj_makeData failed (out of memory?)");
+  return d;
+}
+
+int scene_id(const mjModel* m, mjtObj type, const std::string& name) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) {
+    const char* kind = type == mjOBJ_SITE    ? "site"
+                       : type == mjOBJ_JOINT ? "joint"
+                       : type == mjOBJ_BODY  ? "body"
+                       : type == mjOBJ_GEOM  ? "geom"
+                       : type == mjOBJ_CAMERA ? "camera"
+                       : type == mjOBJ_ACTUATOR ? "actuator"
+                       : type == mjOBJ_KEY   ? "keyframe"
+                                             : "element";
+    throw InputError(std::string("scene has no ") + kind + " named '" + name + "'");
+  }
+  return id;
+}
+
+void scene_reset(const mjModel* m, mjData* d, const std::string& key) {
+  const int k = key.empty() ? -1 : mj_name2id(m, mjOBJ_KEY, key.c_str());
+  if (k >= 0)
+    mj_resetDataKeyframe(m, d, k);
+  else
+    mj_resetData(m, d);
+  mj_forward(m, d);
+}
+
+std::string scene_warning(const mjData* d) {
+  static const char* const names[mjNWARNING] = {
+      "inertia matrix too close to singular", "contact buffer full", "constraint buffer full",
+      "visual buffer full", "bad qpos (NaN or huge)", "bad qvel (NaN or huge)",
+      "bad qacc (NaN or huge)", "bad ctrl (NaN or huge)"};
+  for (int i = 0; i < mjNWARNING; ++i)
+    if (d->warning[i].number > 0)
+      return std::string("MuJoCo warning: ") + names[i] + " (at time " + std::to_string(d->time) +
+             " s)";
+  return {};
+}
+
+}  // namespace sa

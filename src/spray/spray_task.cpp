@@ -1,0 +1,31 @@
+#include "spray/spray_task.hpp"
+
+namespace sa {
+
+SprayTask::SprayTask(const Arm& arm, int nozzle_site, Mode mode, const Vec7& x_home, Config& c)
+    : problem(arm, nozzle_site) {
+  standoff.delta = c.get("task.standoff", 0.25, kPositive);
+  gaze_at.psi = c.get("task.psi", 0.35, Range{0, 1.5, true});
+  avoid.r = c.get("task.avoid_radius", 0.03, kPositive);
+  const auto x_n = c.get("task.nominal", std::vector<double>(x_home.begin(), x_home.end()), kAnyNumber, kArmDof);
+  nominal.x_n = Eigen::Map<const Vec7>(x_n.data());
+  const auto omega = c.get("task.omega", std::vector<double>{1e2, 1e1, 1.0}, kNonNegative, 3);
+  smooth.omega = {omega[0], omega[1], omega[2]};
+
+  problem.add_cost(look_at, c.get("task.rho.look_at", 1e4, kNonNegative));
+  problem.add_cost(axis_align, c.get("task.rho.axis_align", 1e2, kNonNegative));
+  problem.add_cost(standoff, c.get("task.rho.standoff", 1e3, kNonNegative));
+  problem.add_cost(nominal, c.get("task.rho.nominal", 1e-2, kNonNegative));
+  problem.add_cost(smooth, c.get("task.rho.smooth", 1.0, kNonNegative));
+  problem.add_constraint(gaze_at);
+  if (mode == Mode::Constraint) problem.add_constraint(avoid);
+}
+
+void SprayTask::set_goal(const Vec3& p_t, const Vec3& d) {
+  look_at.p = p_t;
+  standoff.p = p_t;
+  gaze_at.p = p_t;
+  axis_align.d = d;
+}
+
+}  // namespace sa

@@ -1,0 +1,43 @@
+#pragma once
+// The spraying objective of section V-B: LookAt, EffAxisAlign, StandoffDist, Nominal and
+// MotionSmooth as costs; GazeAt (and, in the constraint mode, one AvoidLookAtSphere per point of
+// e_{0:t}) as constraints. Config keys (all optional, defaults below):
+//   task.rho.look_at, .axis_align, .standoff, .nominal, .smooth   the weights rho_i (0 = off)
+//   task.omega = [w1, w2, w3]       MotionSmooth weights
+//   task.standoff                   delta*, m
+//   task.psi                        spray cone half-angle, rad (GazeAt)
+//   task.avoid_radius               r of AvoidLookAtSphere, m
+//   task.nominal = [7 angles]       x_n, rad (default: the scene's home posture)
+#include "core/mode.hpp"
+#include "core/problem.hpp"
+#include "core/terms/avoid_look_at_sphere.hpp"
+#include "core/terms/eff_axis_align.hpp"
+#include "core/terms/gaze_at.hpp"
+#include "core/terms/look_at.hpp"
+#include "core/terms/motion_smooth.hpp"
+#include "core/terms/nominal.hpp"
+#include "util/config.hpp"
+#include "core/terms/standoff_dist.hpp"
+
+namespace sa {
+
+struct SprayTask {
+  LookAt look_at;
+  EffAxisAlign axis_align;
+  StandoffDist standoff;
+  Nominal nominal;
+  MotionSmooth smooth;
+  GazeAt gaze_at;
+  AvoidLookAtSphere avoid;
+  Problem problem;
+
+  SprayTask(const Arm& arm, int nozzle_site, Mode mode, const Vec7& x_home, Config& c);
+  SprayTask(const SprayTask&) = delete;  // the problem points at the terms above
+  SprayTask& operator=(const SprayTask&) = delete;
+
+  // Setup phase: the target p_t on the surface and the direction d the nozzle should point along
+  // (into the surface, minus its normal) for every term that uses them.
+  void set_goal(const Vec3& p_t, const Vec3& d);
+};
+
+}  // namespace sa

@@ -1,0 +1,103 @@
+// Config: typed reads with defaults, --set overrides, and errors that name file, line and key.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "util/config.hpp"
+#include "util/error.hpp"
+
+namespace sa {
+namespace {
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Config, ReadsValuesAndDefaults) {
+  Config c = Config::load(write_temp("sa_cfg1.toml", "[spray]\npsi = 0.3\nmode = \"modulation\"\nn = 4\n"));
+  EXPECT_DOUBLE_EQ(c.get("spray.psi", 1.0, kPositive), 0.3);
+  EXPECT_EQ(c.get("spray.mode", "direct"), "modulation");
+  EXPECT_EQ(c.get("spray.n", 1), 4);
+  EXPECT_DOUBLE_EQ(c.get("spray.n", 1.0), 4.0);  // an integer is a valid number
+  EXPECT_DOUBLE_EQ(c.get("spray.absent", 2.5), 2.5);
+  EXPECT_NO_THROW(c.finish());
+  EXPECT_DOUBLE_EQ(c.used()["spray"]["absent"].get<double>(), 2.5);
+}
+
+TEST(Config, SetOverridesAndCreatesKeys) {
+  Config c = Config::load(write_temp("sa_cfg2.toml", "[a]\nx = 1.0\n"));
+  c.set("a.x=2");
+  c.set("a.b.name=hello");  // a bare word is a string
+  c.set("a.list=[1, 2.5]");
+  EXPECT_DOUBLE_EQ(c.get("a.x", 0.0), 2.0);
+  EXPECT_EQ(c.get("a.b.name", ""), "hello");
+  EXPECT_EQ(c.get("a.list", std::vector<double>{}), (std::vector<double>{1, 2.5}));
+  EXPECT_EQ(c.origin("a.x"), "--set a.x=2");
+}
+
+TEST(Config, UnknownKeyNamesFileLineAndKey) {
+  const std::string path = write_temp("sa_cfg3.toml", "[spray]\npsi = 0.3\nstandof = 0.2\n");
+  Config c = Config::load(path);
+  c.get("spray.psi", 1.0);
+  const std::string msg = error_of([&] { c.finish(); });
+  EXPECT_NE(msg.find(path + ":3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unknown key 'spray.standof'"), std::string::npos) << msg;
+}
+
+TEST(Config, UnknownSetKeyIsReported) {
+  Config c;
+  c.set("spray.nope=1");
+  EXPECT_NE(error_of([&] { c.finish(); }).find("--set spray.nope=1: unknown key 'spray.nope'"),
+            std::string::npos);
+}
+
+TEST(Config, WrongTypeAndRange) {
+  Config c = Config::load(write_temp("sa_cfg4.toml", "w = \"big\"\nr = -1.0\nn = 1.5\nz = nan\n"));
+  EXPECT_NE(error_of([&] { c.get("w", 1.0); }).find("key 'w': expected a finite number, got string"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { c.get("r", 1.0, kPositive); }).find("value -1 is out of range: expected a positive number"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { c.get("n", 1); }).find("expected an integer"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.get("z", 1.0); }).find("out of range"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.get("w", std::string("a"), {"a", "b"}); }).find("'big' is not one of: a, b"),
+            std::string::npos);
+}
+
+TEST(Config, SyntaxErrorNamesLine) {
+  const std::string path = write_temp("sa_cfg5.toml", "a = 1\nb = = 2\n");
+  EXPECT_NE(error_of([&] { Config::load(path); }).find(path + ":2: TOML syntax error"), std::string::npos);
+}
+
+TEST(Config, MalformedSet) {
+  Config c;
+  EXPECT_NE(error_of([&] { c.set("novalue"); }).find("expected key=value"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("a..b=1"); }).find("expected key=value"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("a="); }).find("value is empty"), std::string::npos);
+  c.set("a=1");
+  EXPECT_NE(error_of([&] { c.set("a.b=1"); }).find("'a' is a value, not a table"), std::string::npos);
+}
+
+TEST(Config, SectionPassesOptionsThrough) {
+  Config c;
+  c.set("ipopt.derivative_test=first-order");
+  c.set("ipopt.max_iter=50");
+  const auto s = c.section("ipopt");
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s.at("max_iter").value<int64_t>(), 50);
+  EXPECT_NO_THROW(c.finish());
+}
+
+}  // namespace
+}  // namespace sa

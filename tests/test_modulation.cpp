@@ -1,0 +1,78 @@
+// Input modulation, eq. (3)-(5): a hand-computed example, the logging delay, and the fast g_A
+// against the paper's direct sum over a random history of 10^5 points.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/mode.hpp"
+
+namespace sa {
+namespace {
+
+TEST(Modulation, HandComputedExample) {
+  Modulation mod;
+  mod.alpha_H = 0.5;
+  mod.alpha_A = 2.0;
+  mod.beta = Modulation::Beta::Constant;
+  mod.beta_0 = -0.1;
+  History e;
+  e.add(Vec3(1, 0, 0));
+  e.add(Vec3(0, 2, 0));
+  const Vec3 phi(0, 0, 0), h(1, 1, 0);
+  // g_H = 0.5 (1, 1, 0); g_A = 2 (-0.1) ((1, 0, 0) + (0, 2, 0)) = (-0.2, -0.4, 0).
+  EXPECT_TRUE(g_H(mod, h, phi).isApprox(Vec3(0.5, 0.5, 0)));
+  for (auto ev : {Modulation::Eval::Direct, Modulation::Eval::Fast}) {
+    mod.eval = ev;
+    EXPECT_TRUE(g_A(mod, e, phi).isApprox(Vec3(-0.2, -0.4, 0)));
+    EXPECT_TRUE(control_input(Mode::Modulation, mod, e, h, phi).isApprox(Vec3(0.3, 0.1, 0)));
+    EXPECT_TRUE(control_input(Mode::Direct, mod, e, h, phi).isApprox(Vec3(0.5, 0.5, 0)));
+    EXPECT_TRUE(control_input(Mode::Constraint, mod, e, h, phi).isApprox(Vec3(0.5, 0.5, 0)));
+  }
+  // Kernel: one point at distance 0.02 = sigma contributes beta_0 exp(-1/2) (e - phi).
+  mod.beta = Modulation::Beta::Kernel;
+  mod.sigma = 0.02;
+  mod.cutoff = 0.06;
+  History near;
+  near.add(Vec3(0.02, 0, 0));
+  near.add(Vec3(0.5, 0, 0));  // beyond the cutoff: no effect
+  for (auto ev : {Modulation::Eval::Direct, Modulation::Eval::Fast}) {
+    mod.eval = ev;
+    EXPECT_NEAR(g_A(mod, near, phi).x(), 2.0 * -0.1 * std::exp(-0.5) * 0.02, 1e-15);
+  }
+}
+
+TEST(Modulation, LoggingDelay) {
+  History e(3);
+  for (int t = 0; t < 5; ++t) e.log(Vec3(t, 0, 0));
+  ASSERT_EQ(e.size(), 2);  // e_0, e_1 visible; e_2..e_4 still pending
+  EXPECT_EQ(e.points()[1].x(), 1.0);
+  EXPECT_TRUE(e.sum().isApprox(Vec3(1, 0, 0)));
+}
+
+TEST(Modulation, FastEqualsDirectOnALargeHistory) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  Modulation mod;
+  mod.alpha_A = 0.7;
+  mod.beta_0 = -1e-3;
+  mod.sigma = 0.01;
+  mod.cutoff = 0.03;
+  History e(0, mod.cutoff);
+  for (int i = 0; i < 100000; ++i) e.add(Vec3(u(rng), u(rng), 0.01 * u(rng)) + Vec3(0.8, 0, 0.6));
+  for (auto beta : {Modulation::Beta::Constant, Modulation::Beta::Kernel}) {
+    mod.beta = beta;
+    for (int trial = 0; trial < 20; ++trial) {
+      const Vec3 phi = Vec3(u(rng), u(rng), 0) + Vec3(0.8, 0, 0.6);
+      mod.eval = Modulation::Eval::Direct;
+      const Vec3 direct = g_A(mod, e, phi);
+      mod.eval = Modulation::Eval::Fast;
+      const Vec3 fast = g_A(mod, e, phi);
+      ASSERT_GT(direct.norm(), 0);
+      EXPECT_LT((fast - direct).norm(), 1e-9 * std::max(1.0, direct.norm()))
+          << (beta == Modulation::Beta::Kernel ? "kernel" : "constant");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sa
