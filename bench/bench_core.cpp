@@ -5,11 +5,10 @@
 //   BM_gA/<eval>/<beta>/<points>     g_A alone, the paper's direct sum against the fast evaluation
 #include <benchmark/benchmark.h>
 
-#include <chrono>
 #include <memory>
 #include <random>
 
-#include "core/command.hpp"
+#include "core/cycle.hpp"
 #include "core/mode.hpp"
 #include "core/solver.hpp"
 #include "spray/spray_task.hpp"
@@ -56,7 +55,10 @@ void BM_Cycle(benchmark::State& state) {
   Config c;
   SprayTask task(s.arm, s.nozzle, mode, s.home, c);
   auto solver = solver_make(c);
+  // Constant beta as in the paper, its total strength |beta_0| n fixed at 0.05 so the target
+  // stays within reach at every history size: this measures the cost of a cycle, not behaviour.
   Modulation mod;
+  mod.beta_0 = -0.05 / std::max(n_points, 1);
   History history(0, mod.cutoff);
 
   ArmKin k = arm_kin_make(s.arm);
@@ -73,31 +75,29 @@ void BM_Cycle(benchmark::State& state) {
   Vec7 x_t = s.home;
   task.smooth.reset(x_t);
   double setup_s = 0, solve_s = 0, iterations = 0;
-  int cycle = 0;
+  int cycle = 0, failures = 0;
+  CycleReport r;
   for (auto _ : state) {
     const double step = 0.004 * ((cycle / 50) % 2 ? -1 : 1);  // back and forth, 0.2 m/s
-    const auto t0 = std::chrono::steady_clock::now();
-    eff_frame_eval(s.arm, k, s.nozzle, x_t, f);
-    const Vec3 phi = f.o + task.standoff.delta * f.axis();  // planar stand-in for the ray hit
-    const Vec3 h = phi + step * side;
-    const Vec3 p_t = phi + control_input(mode, mod, history, h, phi);
-    task.set_goal(p_t, d);
-    task.problem.set_bounds(x_t, 0.02);
-    const auto t1 = std::chrono::steady_clock::now();
-    Vec7 x = x_t;
-    const SolveStats st = solver->solve(task.problem, x);
-    const Command cmd = command_select(task.problem, x_t, x, st);
-    const auto t2 = std::chrono::steady_clock::now();
+    const Command cmd = cycle_run(task.problem, *solver, x_t, 0.02, [&] {
+      eff_frame_eval(s.arm, k, s.nozzle, x_t, f);
+      const Vec3 phi = f.o + task.standoff.delta * f.axis();  // planar stand-in for the ray hit
+      const Vec3 h = phi + step * side;
+      task.set_goal(phi + control_input(mode, mod, history, h, phi), d);
+      return true;
+    }, r);
     task.smooth.push(cmd.x);
     x_t = cmd.x;
-    setup_s += std::chrono::duration<double>(t1 - t0).count();
-    solve_s += std::chrono::duration<double>(t2 - t1).count();
-    iterations += st.iterations;
+    setup_s += r.setup_s;
+    solve_s += r.solve_s;
+    iterations += r.solve.iterations;
+    failures += !r.solve.ok;
     ++cycle;
   }
   state.counters["setup_us"] = 1e6 * setup_s / cycle;
   state.counters["solve_us"] = 1e6 * solve_s / cycle;
   state.counters["iterations"] = iterations / cycle;
+  state.counters["failed"] = static_cast<double>(failures) / cycle;
   state.SetLabel(mode_name(mode));
 }
 BENCHMARK(BM_Cycle)

@@ -2,8 +2,10 @@
 add_library(sabench_lib STATIC
   util/config.cpp
   util/png.cpp
+  util/output_dir.cpp
   robot/scene.cpp
   robot/arm.cpp
+  robot/actuation.cpp
   render/offscreen.cpp
   core/frame.cpp
   core/problem.cpp
@@ -13,6 +15,10 @@ add_library(sabench_lib STATIC
   core/modulation.cpp
   core/mode.cpp
   spray/spray_task.cpp
+  spray/wall.cpp
+  spray/deposition.cpp
+  spray/coverage_metrics.cpp
+  spray/coverage_image.cpp
   grasp/grasp_task.cpp
 )
 target_include_directories(sabench_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

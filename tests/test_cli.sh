@@ -26,7 +26,7 @@ expect() {
 
 printf '<mujoco><worldbody><body></mujoco>\n' >"$tmp/malformed.xml"
 cp "$scenes"/*.xml "$tmp/"
-sed -i 's/name="flange"/name="not_flange"/' "$tmp/lwr4.xml"
+sed -i 's/name="flange"/name="not_flange"/' "$tmp"/lwr4_*.xml
 printf '[render]\nwidht = 10\n' >"$tmp/typo.toml"
 printf '[render]\nwidth = "wide"\n' >"$tmp/type.toml"
 
@@ -36,7 +36,7 @@ expect 2 "scene has no site named 'flange'" -- "$sabench" render --scene "$tmp/s
 expect 2 "unknown key 'render.nope'" -- "$sabench" render --scene spray --set render.nope=1 --out "$tmp/a.png"
 expect 2 "--set 'render.width': expected key=value" -- "$sabench" render --set render.width --out "$tmp/a.png"
 expect 2 "$tmp/typo.toml:2: unknown key 'render.widht'" -- "$sabench" render --config "$tmp/typo.toml" --out "$tmp/a.png"
-expect 2 "key 'render.width': expected a finite number, got string" -- "$sabench" render --config "$tmp/type.toml" --out "$tmp/a.png"
+expect 2 "key 'render.width': expected an integer" -- "$sabench" render --config "$tmp/type.toml" --out "$tmp/a.png"
 expect 2 "no camera named 'nope'" -- "$sabench" render --scene spray --camera nope --out "$tmp/a.png"
 expect 2 "out of range" -- "$sabench" render --scene spray --width 5000 --out "$tmp/a.png"
 expect 1 "cannot create directory" -- "$sabench" render --scene spray --width 32 --height 24 --out /proc/nope/a.png

@@ -20,6 +20,7 @@ Arm arm_make(const mjModel* m) {
     arm.q_min[i] = m->jnt_range[2 * j];
     arm.q_max[i] = m->jnt_range[2 * j + 1];
     arm.act[i] = mj_name2id(m, mjOBJ_ACTUATOR, name.c_str());
+    arm.act_v[i] = mj_name2id(m, mjOBJ_ACTUATOR, (name + "_v").c_str());
   }
   // An eighth lwr joint means a different arm: refuse rather than silently ignore it.
   if (mj_name2id(m, mjOBJ_JOINT, arm_joint_name(kArmDof).c_str()) >= 0)

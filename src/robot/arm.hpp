@@ -28,7 +28,8 @@ struct Arm {
   std::array<int, kArmDof> jnt{};       // joint ids
   std::array<int, kArmDof> qpos_adr{};  // addresses in qpos
   std::array<int, kArmDof> dof_adr{};   // addresses in qvel / Jacobian columns
-  std::array<int, kArmDof> act{};       // position actuator ids, -1 if the scene has none
+  std::array<int, kArmDof> act{};       // position actuator ids lwr_aN, -1 if the scene has none
+  std::array<int, kArmDof> act_v{};     // velocity actuator ids lwr_aN_v, -1 if the scene has none
   Vec7 q_min, q_max;                    // position limits (rad), from the joint ranges
   Vec7 v_max;                           // velocity limits (rad/s), custom numeric "lwr_velocity_limit"
   int base_body = -1;                   // body "lwr_base": the DH frame 0

@@ -1,0 +1,198 @@
+#include "spray/coverage_image.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "util/error.hpp"
+
+namespace sa {
+
+namespace {
+
+struct Rgb {
+  std::uint8_t r, g, b;
+};
+constexpr Rgb kWhite{255, 255, 255}, kBlack{0, 0, 0}, kRed{255, 0, 0}, kCyan{0, 210, 255};
+
+// matplotlib's inferno at 17 evenly spaced points: perceptually uniform, black to pale yellow.
+constexpr std::array<Rgb, 17> kInferno{{{0, 0, 4},       {11, 7, 36},    {33, 12, 74},   {61, 9, 101},
+                                        {87, 16, 110},   {113, 25, 110}, {138, 34, 106}, {163, 44, 97},
+                                        {188, 55, 84},   {210, 70, 68},  {228, 90, 49},  {241, 115, 29},
+                                        {249, 142, 9},   {252, 172, 17}, {249, 203, 53}, {242, 234, 105},
+                                        {252, 255, 164}}};
+
+Rgb inferno(double t) {
+  const double x = std::clamp(t, 0.0, 1.0) * (kInferno.size() - 1);
+  const size_t k = std::min(static_cast<size_t>(x), kInferno.size() - 2);
+  const double f = x - static_cast<double>(k);
+  const auto mix = [f](std::uint8_t a, std::uint8_t b) {
+    return static_cast<std::uint8_t>(std::lround(a + f * (b - a)));
+  };
+  return {mix(kInferno[k].r, kInferno[k + 1].r), mix(kInferno[k].g, kInferno[k + 1].g),
+          mix(kInferno[k].b, kInferno[k + 1].b)};
+}
+
+// A 5x7 bitmap font for tick labels: rows top-down, bit 4 the leftmost column.
+struct Glyph {
+  char c;
+  std::array<std::uint8_t, 7> rows;
+};
+constexpr Glyph kFont[] = {
+    {'0', {0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E}}, {'1', {0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E}},
+    {'2', {0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F}}, {'3', {0x1F, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0E}},
+    {'4', {0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02}}, {'5', {0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E}},
+    {'6', {0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E}}, {'7', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08}},
+    {'8', {0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E}}, {'9', {0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C}},
+    {'.', {0x00, 0x00, 0x00, 0x00, 0x00, 0x0C, 0x0C}}, {'-', {0x00, 0x00, 0x00, 0x1F, 0x00, 0x00, 0x00}},
+    {'+', {0x00, 0x04, 0x04, 0x1F, 0x04, 0x04, 0x00}}, {'e', {0x00, 0x00, 0x0E, 0x11, 0x1F, 0x10, 0x0E}},
+    {'m', {0x00, 0x00, 0x1A, 0x15, 0x15, 0x11, 0x11}}, {'u', {0x00, 0x00, 0x11, 0x11, 0x11, 0x13, 0x0D}},
+    {'v', {0x00, 0x00, 0x11, 0x11, 0x11, 0x0A, 0x04}},
+};
+constexpr int kFontScale = 2;
+constexpr int kGlyphW = 5 * kFontScale, kGlyphH = 7 * kFontScale, kAdvance = kGlyphW + kFontScale;
+
+// Layout, in pixels.
+constexpr int kMargin = 12;
+constexpr int kTop = kMargin + kGlyphH + 8;     // room for the unit above the bar and "v"
+constexpr int kBottom = kMargin + kGlyphH + 6;  // room for "u"
+constexpr int kBarGap = 24, kBarW = 16, kTick = 5, kLabelGap = 4;
+
+void put(Image& img, int x, int y, Rgb c) {
+  if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
+  std::uint8_t* p = &img.rgb[(static_cast<size_t>(y) * img.width + x) * 3];
+  p[0] = c.r;
+  p[1] = c.g;
+  p[2] = c.b;
+}
+
+int text_width(const std::string& s) { return static_cast<int>(s.size()) * kAdvance - kFontScale; }
+
+void draw_text(Image& img, int x, int y, const std::string& s, Rgb col) {
+  for (char ch : s) {
+    for (const Glyph& g : kFont) {
+      if (g.c != ch) continue;
+      for (int r = 0; r < 7; ++r)
+        for (int c = 0; c < 5; ++c)
+          if (g.rows[r] >> (4 - c) & 1)
+            for (int dy = 0; dy < kFontScale; ++dy)
+              for (int dx = 0; dx < kFontScale; ++dx) put(img, x + c * kFontScale + dx, y + r * kFontScale + dy, col);
+    }
+    x += kAdvance;
+  }
+}
+
+// Pixels whose centre lies within r of the segment ab, inside the clip box [x0, x1) x [y0, y1).
+struct Box {
+  int x0, y0, x1, y1;
+};
+void draw_segment(Image& img, const Vec2& a, const Vec2& b, double r, Rgb col, const Box& clip) {
+  const auto lo = [r](double p, double q) { return static_cast<int>(std::floor(std::min(p, q) - r)); };
+  const auto hi = [r](double p, double q) { return static_cast<int>(std::ceil(std::max(p, q) + r)); };
+  const int xa = std::max(clip.x0, lo(a.x(), b.x())), xb = std::min(clip.x1 - 1, hi(a.x(), b.x()));
+  const int ya = std::max(clip.y0, lo(a.y(), b.y())), yb = std::min(clip.y1 - 1, hi(a.y(), b.y()));
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  for (int y = ya; y <= yb; ++y)
+    for (int x = xa; x <= xb; ++x) {
+      const Vec2 p(x + 0.5, y + 0.5);
+      const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      if ((p - (a + t * ab)).squaredNorm() <= r * r) put(img, x, y, col);
+    }
+}
+
+// A polyline 2 px wide with a 1 px dark halo, so it stays visible on the brightest colours.
+void draw_polyline(Image& img, const SprayGrid& g, const CoverageImageOptions& opt, std::span<const Vec2> pts,
+                   Rgb col, const Box& clip) {
+  for (const auto& [r, c] : {std::pair{2.0, kBlack}, std::pair{1.0, col}})
+    for (size_t k = 0; k < pts.size(); ++k) {
+      const Vec2 b = coverage_pixel(g, opt, pts[k].x(), pts[k].y());
+      const Vec2 a = k ? coverage_pixel(g, opt, pts[k - 1].x(), pts[k - 1].y()) : b;
+      draw_segment(img, a, b, r, c, clip);
+    }
+}
+
+// Ticks at 0, s, 2 s, ... <= hi with s a "nice" step (1, 2, 2.5 or 5 times a power of ten), and
+// the decimals s needs.
+std::vector<double> nice_ticks(double hi, int& decimals) {
+  const double raw = hi / 5, mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double norm = raw / mag;
+  const double step = (norm <= 1 ? 1 : norm <= 2 ? 2 : norm <= 2.5 ? 2.5 : norm <= 5 ? 5 : 10) * mag;
+  decimals = 0;
+  while (decimals < 9) {
+    const double scaled = step * std::pow(10.0, decimals);
+    if (std::abs(scaled - std::round(scaled)) < 1e-6 * scaled) break;
+    ++decimals;
+  }
+  std::vector<double> ticks;
+  for (int k = 0; k * step <= hi * (1 + 1e-9); ++k) ticks.push_back(k * step);
+  return ticks;
+}
+
+std::string format_tick(double v, int decimals) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+}  // namespace
+
+Vec2 coverage_pixel(const SprayGrid& g, const CoverageImageOptions& opt, double u, double v) {
+  const double s = opt.px_per_cell;
+  return {kMargin + (u - g.u0) / g.du * s, kTop + (g.v0 + g.nv * g.dv - v) / g.dv * s};
+}
+
+Image coverage_image(const SprayGrid& g, const Rect& target, std::span<const Vec2> input,
+                     std::span<const Vec2> sprayed, const CoverageImageOptions& opt) {
+  if (opt.px_per_cell < 1 || opt.px_per_cell > 16 || g.nu < 1 || g.nv < 1)
+    throw RuntimeError("coverage_image: expected a non-empty grid and 1..16 pixels per cell");
+  const int s = opt.px_per_cell, map_w = g.nu * s, map_h = g.nv * s;
+  double h_max = opt.h_max;
+  if (!(h_max > 0)) h_max = *std::max_element(g.h.begin(), g.h.end());
+  if (!(h_max > 0)) h_max = 1e-3;  // empty grid: any scale will do
+
+  int decimals = 0;
+  const std::vector<double> ticks = nice_ticks(h_max * 1e3, decimals);  // labels in mm
+  int label_w = text_width("mm");
+  for (double t : ticks) label_w = std::max(label_w, text_width(format_tick(t, decimals)));
+  const int bar_x = kMargin + map_w + kBarGap;
+
+  Image img;
+  img.width = bar_x + kBarW + kTick + kLabelGap + label_w + kMargin;
+  img.height = kTop + map_h + kBottom;
+  img.rgb.assign(static_cast<size_t>(img.width) * img.height * 3, 255);
+
+  // The map: row 0 of the image is the highest v.
+  for (int y = 0; y < map_h; ++y)
+    for (int x = 0; x < map_w; ++x)
+      put(img, kMargin + x, kTop + y, inferno(g.h[g.index(x / s, g.nv - 1 - y / s)] / h_max));
+
+  const Box map{kMargin, kTop, kMargin + map_w, kTop + map_h};
+  const Vec2 t00 = coverage_pixel(g, opt, target.u_min, target.v_min);
+  const Vec2 t11 = coverage_pixel(g, opt, target.u_max, target.v_max);
+  const Vec2 t01(t00.x(), t11.y()), t10(t11.x(), t00.y());
+  for (const auto& [a, b] : {std::pair{t00, t10}, std::pair{t10, t11}, std::pair{t11, t01}, std::pair{t01, t00}})
+    draw_segment(img, a, b, 0.75, kCyan, map);
+  draw_polyline(img, g, opt, input, kWhite, map);
+  draw_polyline(img, g, opt, sprayed, kRed, map);
+
+  // Axis names, the colour bar with ticks, and the unit.
+  draw_text(img, kMargin + map_w - kGlyphW, kTop + map_h + 6, "u", kBlack);
+  draw_text(img, kMargin, kTop - kGlyphH - 6, "v", kBlack);
+  for (int y = 0; y < map_h; ++y)
+    for (int x = 0; x < kBarW; ++x) put(img, bar_x + x, kTop + y, inferno(1.0 - (y + 0.5) / map_h));
+  for (double t : ticks) {
+    const int y = kTop + static_cast<int>(std::lround((1.0 - t / (h_max * 1e3)) * (map_h - 1)));
+    for (int x = 0; x < kTick; ++x) put(img, bar_x + kBarW + x, y, kBlack);
+    const int ty = std::clamp(y - kGlyphH / 2, 0, img.height - kGlyphH);
+    draw_text(img, bar_x + kBarW + kTick + kLabelGap, ty, format_tick(t, decimals), kBlack);
+  }
+  draw_text(img, bar_x, kTop - kGlyphH - 6, "mm", kBlack);
+  return img;
+}
+
+}  // namespace sa

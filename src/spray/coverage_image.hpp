@@ -1,0 +1,24 @@
+#pragma once
+// The thickness map as a picture, after the paper's Fig. 6: inferno colours (black = no material,
+// brighter = more), the target rectangle in cyan, the operator input h_t in white and the sprayed
+// points phi_t in red (both as (u, v) polylines), and a colour bar in mm. u runs right, v up.
+#include <span>
+
+#include "spray/deposition.hpp"
+#include "util/png.hpp"
+
+namespace sa {
+
+struct CoverageImageOptions {
+  int px_per_cell = 2;  // 1..16
+  double h_max = 0;     // thickness at the top of the colour bar, m; 0 = the grid's maximum.
+                        // Give the same value to images that are to be compared.
+};
+
+Image coverage_image(const SprayGrid& g, const Rect& target, std::span<const Vec2> input,
+                     std::span<const Vec2> sprayed, const CoverageImageOptions& opt = {});
+
+// Image coordinates (x right, y down, in pixels, continuous) of the chart point (u, v).
+Vec2 coverage_pixel(const SprayGrid& g, const CoverageImageOptions& opt, double u, double v);
+
+}  // namespace sa
