@@ -53,7 +53,7 @@ void BM_Cycle(benchmark::State& state) {
   const int n_points = static_cast<int>(state.range(1));
   Scene& s = scene();
   Config c;
-  SprayTask task(s.arm, s.nozzle, mode, s.home, c);
+  SprayTask task(s.arm, s.nozzle, mode, s.home, spray_standoff(s.m.get()), c);
   auto solver = solver_make(c);
   // Constant beta as in the paper, its total strength |beta_0| n fixed at 0.05 so the target
   // stays within reach at every history size: this measures the cost of a cycle, not behaviour.

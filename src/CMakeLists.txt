@@ -15,6 +15,8 @@ add_library(sabench_lib STATIC
   core/modulation.cpp
   core/mode.cpp
   spray/spray_task.cpp
+  spray/operator_input.cpp
+  spray/spray_run.cpp
   spray/wall.cpp
   spray/deposition.cpp
   spray/coverage_metrics.cpp
@@ -32,6 +34,7 @@ add_executable(sabench
   cli/main.cpp
   cli/common.cpp
   cli/cmd_render.cpp
+  cli/cmd_spray.cpp
 )
 target_compile_options(sabench PRIVATE ${SABENCH_WARNINGS})
 target_link_libraries(sabench PRIVATE sabench_lib CLI11::CLI11)

@@ -4,6 +4,7 @@ add_executable(sabench_tests
   test_terms.cpp
   test_modulation.cpp
   test_problem.cpp
+  test_spray.cpp
   test_deposition.cpp
   test_scenes.cpp
   test_render.cpp

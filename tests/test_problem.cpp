@@ -38,7 +38,7 @@ struct SprayFixture {
 
   explicit SprayFixture(Mode mode, const std::vector<std::string>& sets = {}) {
     for (const auto& s : sets) cfg.set(s);
-    task = std::make_unique<SprayTask>(arm, nozzle, mode, x_t, cfg);
+    task = std::make_unique<SprayTask>(arm, nozzle, mode, x_t, spray_standoff(m.get()), cfg);
     ArmKin k = arm_kin_make(arm);
     EffFrame f;
     eff_frame_eval(arm, k, nozzle, x_t, f);
@@ -193,7 +193,7 @@ INSTANTIATE_TEST_SUITE_P(Modes, ReferenceCycle,
                          ::testing::Values(Mode::Direct, Mode::Modulation, Mode::Constraint),
                          mode_test_name);
 
-TEST(Safety, FailedSolveHoldsThePreviousCommand) {
+TEST(Safety, FailedSolveSendsTheClampedIterate) {
   SprayFixture s(Mode::Direct, {"solver.max_iter=1"});
   Config c;
   c.set("solver.max_iter=1");
@@ -203,8 +203,10 @@ TEST(Safety, FailedSolveHoldsThePreviousCommand) {
   EXPECT_FALSE(st.ok);
   EXPECT_EQ(st.status, "max_iter");
   const Command cmd = command_select(s.task->problem, s.x_t, x, st);
-  EXPECT_TRUE(cmd.held);
-  EXPECT_EQ(cmd.x, s.x_t);
+  EXPECT_FALSE(cmd.held);
+  EXPECT_TRUE(cmd.clamped);
+  const Problem& p = s.task->problem;
+  EXPECT_TRUE((cmd.x.array() >= p.lo().array()).all() && (cmd.x.array() <= p.hi().array()).all());
 }
 
 TEST(Safety, TimeLimitIsAFailure) {
@@ -226,7 +228,7 @@ TEST(Safety, NonFiniteSolutionIsNeverSent) {
   bad[3] = std::nan("");
   const Command cmd = command_select(s.task->problem, s.x_t, bad, ok);
   EXPECT_TRUE(cmd.held);
-  EXPECT_TRUE(cmd.x.allFinite());
+  EXPECT_EQ(cmd.x, s.x_t);
   // And a finite solution outside the cycle's bounds is clamped into them.
   Vec7 far = s.x_t + Vec7::Constant(1.0);
   const Command clamped = command_select(s.task->problem, s.x_t, far, ok);

@@ -1,8 +1,8 @@
 #pragma once
 // One control cycle, the same for every experiment and mode, in the paper's two timed phases:
 //   setup: the experiment computes phi_t, u_t and the goals (and the constraint points);
-//   solve: the backend solves the problem from x_t; the command is the solution, or x_t held
-//          when the solve failed or the operator input was not finite.
+//   solve: the backend solves the problem from x_t; the command is chosen by command_select,
+//          or x_t is held when the operator input was not finite (nothing is solved then).
 #include <chrono>
 
 #include "core/command.hpp"
@@ -14,6 +14,7 @@ struct CycleReport {
   double solve_s = 0;  // solve phase, wall time
   int n_points = 0;    // points of e_{0:t} in the scene
   SolveStats solve;
+  bool clamped = false;    // not converged: the last iterate clamped into the bounds was sent
   bool held = false;       // the command holds x_t
   bool bad_input = false;  // the operator input was rejected (NaN or infinite): not solved
 };
@@ -31,7 +32,7 @@ Command cycle_run(Problem& p, Solver& solver, const Vec7& x_t, double dt, Setup&
   Command cmd;
   if (!input_ok) {
     r.solve = SolveStats{false, "bad_input", 0, 0, 0};
-    cmd = command_select(p, x_t, x_t, r.solve);
+    cmd = Command{x_t.cwiseMax(p.lo()).cwiseMin(p.hi()), false, true};
   } else {
     Vec7 x = x_t;  // warm start: the previous cycle's solution
     r.solve = solver.solve(p, x);
@@ -39,6 +40,7 @@ Command cycle_run(Problem& p, Solver& solver, const Vec7& x_t, double dt, Setup&
   }
   r.solve_s = std::chrono::duration<double>(Clock::now() - t1).count();
   r.held = cmd.held;
+  r.clamped = cmd.clamped;
   return cmd;
 }
 

@@ -4,7 +4,7 @@
 // e_{0:t}) as constraints. Config keys (all optional, defaults below):
 //   task.rho.look_at, .axis_align, .standoff, .nominal, .smooth   the weights rho_i (0 = off)
 //   task.omega = [w1, w2, w3]       MotionSmooth weights
-//   task.standoff                   delta*, m
+//   task.standoff                   delta*, m (default: the scene's spray_standoff)
 //   task.psi                        spray cone half-angle, rad (GazeAt)
 //   task.avoid_radius               r of AvoidLookAtSphere, m
 //   task.nominal = [7 angles]       x_n, rad (default: the scene's home posture)
@@ -21,6 +21,9 @@
 
 namespace sa {
 
+// The scene's suggested standoff (custom numeric spray_standoff), or 0.25 m if it has none.
+double spray_standoff(const mjModel* m);
+
 struct SprayTask {
   LookAt look_at;
   EffAxisAlign axis_align;
@@ -31,7 +34,8 @@ struct SprayTask {
   AvoidLookAtSphere avoid;
   Problem problem;
 
-  SprayTask(const Arm& arm, int nozzle_site, Mode mode, const Vec7& x_home, Config& c);
+  // standoff and x_home are the defaults of task.standoff and task.nominal (from the scene).
+  SprayTask(const Arm& arm, int nozzle_site, Mode mode, const Vec7& x_home, double standoff, Config& c);
   SprayTask(const SprayTask&) = delete;  // the problem points at the terms above
   SprayTask& operator=(const SprayTask&) = delete;
 

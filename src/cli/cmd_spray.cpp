@@ -1,0 +1,41 @@
+// sabench spray: one spraying job (paper section VI-B) in direct, modulation or constraint mode.
+#include <iostream>
+
+#include "cli/common.hpp"
+#include "spray/spray_run.hpp"
+#include "util/error.hpp"
+
+namespace sa {
+
+namespace {
+
+struct SprayArgs {
+  RunOptions run;
+  std::string mode;
+};
+
+void run_spray(const SprayArgs& a) {
+  RunOptions o = a.run;
+  if (!a.mode.empty()) o.sets.push_back("mode=\"" + a.mode + "\"");
+  Config c = load_config(o);
+  const Mode mode = mode_parse(c.get("mode", std::string("modulation"), {"direct", "modulation", "constraint"}));
+  const nlohmann::json m = spray_run(c, mode, o.seed, o.out);
+  const auto& cov = m["coverage"];
+  std::cout << "spray " << m["mode"].get<std::string>() << " on " << m["scene"].get<std::string>() << ": "
+            << m["cycles"] << " cycles, coverage " << cov["coverage"] << ", overlap " << cov["overlap_thickness"]
+            << ", thickness cv " << cov["thickness_cv"] << ", solver failures " << m["solver"]["failures"] << ", run "
+            << m["run_time_s"] << " s -> " << o.out << "\n";
+  if (!m["completed"].get<bool>()) throw RuntimeError("the job stopped: " + m["stop_reason"].get<std::string>());
+}
+
+}  // namespace
+
+void add_spray_command(CLI::App& app) {
+  auto args = std::make_shared<SprayArgs>();
+  CLI::App* cmd = app.add_subcommand("spray", "Run one spraying job (paper Fig. 5-7)");
+  cmd->add_option("--mode", args->mode, "direct, modulation or constraint (config key: mode)");
+  add_run_options(cmd, args->run, "Output directory", /*with_seed=*/true);
+  cmd->callback([args] { run_spray(*args); });
+}
+
+}  // namespace sa

@@ -1,0 +1,158 @@
+#include "grasp/command_source.hpp"
+
+#include <fcntl.h>
+#include <linux/joystick.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "util/error.hpp"
+
+namespace sa {
+
+Vec3 Gamepad::velocity(const Vec3& stick) const {
+  Vec3 v;
+  for (int i = 0; i < 3; ++i) {
+    const double a = std::clamp(stick[i], -1.0, 1.0);
+    const double m = std::abs(a) < dead_zone ? 0.0 : (std::abs(a) - dead_zone) / (1 - dead_zone);
+    v[i] = std::copysign(m, a) * v_max;
+  }
+  return v;
+}
+
+SimulatedOperator::SimulatedOperator(const OperatorParams& p, const GraspScene& s, std::vector<int> order,
+                                     double dt, std::uint64_t seed)
+    : model_(p, s, std::move(order), dt, seed) {
+  pad_.v_max = p.v_max;
+  pad_.dead_zone = p.dead_zone;
+}
+
+bool SimulatedOperator::next(const OperatorView& view, GripCommand& c) {
+  const OperatorCommand oc = model_.step(view);
+  c.v = pad_.velocity(oc.stick);
+  c.grip = oc.grip;
+  return true;
+}
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+}  // namespace
+
+std::vector<LogRow> command_log_load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("command log '" + path + "': cannot open: " + std::strerror(errno));
+  std::vector<LogRow> rows;
+  std::string line;
+  int no = 0;
+  bool header = false;
+  const auto fail = [&](const std::string& what) {
+    throw InputError("command log " + path + ":" + std::to_string(no) + ": " + what);
+  };
+  while (std::getline(in, line)) {
+    ++no;
+    line = trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      std::string h;
+      for (char ch : line)
+        if (ch != ' ') h += ch;
+      if (h != "t,vx,vy,vz,grip") fail("header '" + line + "': expected 't,vx,vy,vz,grip'");
+      header = true;
+      continue;
+    }
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(trim(cell));
+    if (f.size() != 5) fail("row '" + line + "': expected 5 comma-separated values t,vx,vy,vz,grip, got " + std::to_string(f.size()));
+    double val[4];
+    static const char* const names[4] = {"t", "vx", "vy", "vz"};
+    for (int i = 0; i < 4; ++i) {
+      std::size_t used = 0;
+      try {
+        val[i] = std::stod(f[i], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != f[i].size()) fail(std::string(names[i]) + " '" + f[i] + "': expected a number");
+      if (!std::isfinite(val[i])) fail(std::string(names[i]) + " '" + f[i] + "': expected a finite number");
+    }
+    if (f[4] != "0" && f[4] != "1") fail("grip '" + f[4] + "': expected 0 (open) or 1 (closed)");
+    LogRow r{val[0], Vec3(val[1], val[2], val[3]), f[4] == "1"};
+    if (r.t < 0) fail("t " + f[0] + ": expected a time >= 0 s");
+    if (!rows.empty() && r.t < rows.back().t)
+      fail("t " + f[0] + " goes backwards (previous row " + std::to_string(rows.back().t) + " s): expected non-decreasing times");
+    rows.push_back(r);
+  }
+  if (!header) throw InputError("command log " + path + ":" + std::to_string(no) + ": empty file: expected the header 't,vx,vy,vz,grip' and rows");
+  if (rows.empty()) throw InputError("command log " + path + ":" + std::to_string(no) + ": no rows after the header: expected at least one t,vx,vy,vz,grip row");
+  return rows;
+}
+
+std::string command_log_format(const std::vector<LogRow>& rows) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "t,vx,vy,vz,grip\n";
+  for (const LogRow& r : rows) os << r.t << ',' << r.v.x() << ',' << r.v.y() << ',' << r.v.z() << ',' << (r.grip ? 1 : 0) << '\n';
+  return os.str();
+}
+
+LogReplay::LogReplay(std::vector<LogRow> rows, double dt) : rows_(std::move(rows)), dt_(dt) {}
+
+bool LogReplay::next(const OperatorView& view, GripCommand& c) {
+  const double eps = 1e-9;
+  if (rows_.empty() || view.t > rows_.back().t + dt_ - eps) return false;
+  while (i_ + 1 < rows_.size() && rows_[i_ + 1].t <= view.t + eps) ++i_;
+  if (rows_[i_].t > view.t + eps) {  // before the first row
+    c = GripCommand{};
+    return true;
+  }
+  c.v = rows_[i_].v;
+  c.grip = rows_[i_].grip;
+  return true;
+}
+
+JoystickSource::JoystickSource(const JoystickOptions& o) : o_(o) {
+  fd_ = ::open(o.device.c_str(), O_RDONLY | O_NONBLOCK);
+  if (fd_ < 0)
+    throw InputError("joystick '" + o.device + "': cannot open: " + std::strerror(errno) +
+                     " (expected a Linux joystick device such as /dev/input/js0)");
+}
+
+JoystickSource::~JoystickSource() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool JoystickSource::next(const OperatorView&, GripCommand& c) {
+  js_event e{};
+  for (;;) {
+    const ssize_t n = ::read(fd_, &e, sizeof(e));
+    if (n != static_cast<ssize_t>(sizeof(e))) {
+      if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK)
+        throw RuntimeError("joystick '" + o_.device + "': read failed: " + std::strerror(errno));
+      break;
+    }
+    const int type = e.type & ~JS_EVENT_INIT;
+    if (type == JS_EVENT_AXIS && e.number < axis_.size()) axis_[e.number] = e.value / 32767.0;
+    if (type == JS_EVENT_BUTTON && e.value == 1 && !(e.type & JS_EVENT_INIT)) {
+      if (e.number == o_.grip_button) grip_ = !grip_;
+      if (e.number == o_.end_button) ended_ = true;
+    }
+  }
+  Vec3 stick;
+  for (int i = 0; i < 3; ++i) stick[i] = o_.signs[i] * axis_[static_cast<std::size_t>(o_.axes[i]) % axis_.size()];
+  c.v = o_.pad.velocity(stick);
+  c.grip = grip_;
+  return !ended_;
+}
+
+}  // namespace sa

@@ -1,0 +1,113 @@
+#pragma once
+// Where the operator's 50 Hz commands come from: the simulated operator, a recorded command log,
+// or a Linux joystick (a person with a gamepad). Each gives, per cycle, the commanded end-effector
+// velocity (world frame, m/s) and the grip button.
+//
+// Command log (CSV, one row per 50 Hz sample):
+//   t,vx,vy,vz,grip          header, required
+//   0.00,0.1,0,-0.05,0       t in s (non-decreasing), v in m/s, grip 0 (open) or 1 (closed)
+// Lines starting with '#' and blank lines are skipped. At cycle time t the last row with time
+// <= t applies (sample and hold); before the first row nothing moves; the log ends one cycle
+// after its last row.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "grasp/operator_model.hpp"
+
+namespace sa {
+
+struct GripCommand {
+  Vec3 v = Vec3::Zero();  // m/s, world frame
+  bool grip = false;      // closed
+};
+
+// Gamepad stick to velocity: dead zone (rescaled so the output starts at 0), saturation at full
+// deflection, v_max at full deflection.
+struct Gamepad {
+  double v_max = 0.25;
+  double dead_zone = 0.1;
+  Vec3 velocity(const Vec3& stick) const;
+};
+
+class CommandSource {
+ public:
+  virtual ~CommandSource() = default;
+  virtual const char* name() const = 0;
+  // The command for the cycle starting at view.t. False when the source has nothing more.
+  virtual bool next(const OperatorView& view, GripCommand& c) = 0;
+  // Object the operator is after (only the simulated operator knows), else -1.
+  virtual int target() const { return -1; }
+  // Whether the run must keep pace with the wall clock (a person at the controls).
+  virtual bool realtime() const { return false; }
+};
+
+class SimulatedOperator final : public CommandSource {
+ public:
+  SimulatedOperator(const OperatorParams& p, const GraspScene& s, std::vector<int> order, double dt,
+                    std::uint64_t seed);
+  const char* name() const override { return "simulated"; }
+  bool next(const OperatorView& view, GripCommand& c) override;
+  int target() const override { return model_.target(); }
+  const OperatorModel& model() const { return model_; }
+
+ private:
+  OperatorModel model_;
+  Gamepad pad_;
+};
+
+struct LogRow {
+  double t = 0;
+  Vec3 v = Vec3::Zero();
+  bool grip = false;
+};
+
+// Reads and validates a command log. InputError naming file:line and what was expected for an
+// unreadable or empty file, a wrong header, a malformed row, a non-finite number, a grip other than
+// 0/1, or time going backwards.
+std::vector<LogRow> command_log_load(const std::string& path);
+// Writes rows in the same format (17 significant digits, so a replay is exact).
+std::string command_log_format(const std::vector<LogRow>& rows);
+
+class LogReplay final : public CommandSource {
+ public:
+  LogReplay(std::vector<LogRow> rows, double dt);
+  const char* name() const override { return "replay"; }
+  bool next(const OperatorView& view, GripCommand& c) override;
+
+ private:
+  std::vector<LogRow> rows_;
+  double dt_;
+  std::size_t i_ = 0;
+};
+
+struct JoystickOptions {
+  std::string device = "/dev/input/js0";
+  std::array<int, 3> axes{1, 0, 4};         // joystick axis per world x, y, z (F710 XInput: left stick, right stick y)
+  std::array<double, 3> signs{-1, -1, -1};  // stick up/left is negative on the kernel API
+  int grip_button = 0;                      // toggles the grip (A)
+  int end_button = 7;                       // ends the run (Start)
+  Gamepad pad;
+};
+
+// Linux joystick API (<linux/joystick.h>): js_event reads on a non-blocking descriptor, drained
+// every cycle. InputError when the device cannot be opened.
+class JoystickSource final : public CommandSource {
+ public:
+  explicit JoystickSource(const JoystickOptions& o);
+  ~JoystickSource() override;
+  JoystickSource(const JoystickSource&) = delete;
+  JoystickSource& operator=(const JoystickSource&) = delete;
+  const char* name() const override { return "joystick"; }
+  bool next(const OperatorView& view, GripCommand& c) override;
+  bool realtime() const override { return true; }
+
+ private:
+  JoystickOptions o_;
+  int fd_ = -1;
+  std::array<double, 16> axis_{};
+  bool grip_ = false, ended_ = false;
+};
+
+}  // namespace sa

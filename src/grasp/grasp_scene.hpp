@@ -1,0 +1,68 @@
+#pragma once
+// What the grasping experiment needs to know about scenes/grasp.xml, looked up once by name:
+// the objects obj_<colour>_<n> (their free joints, shapes and grasp orientations), the table top,
+// the static obstacles, the bin and which geoms belong to the robot (arm links, gripper, pads).
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "robot/arm.hpp"
+
+namespace sa {
+
+struct GraspObject {
+  std::string name, colour;  // "obj_red_1", "red"
+  int body = -1;
+  int main_geom = -1;        // the geom named like the body (box or cylinder)
+  int qpos_adr = -1, dof_adr = -1;
+  bool cylinder = false;
+  Vec3 half = Vec3::Zero();  // half extents of the main geom (cylinder: r, r, h/2)
+};
+
+struct GraspScene {
+  const mjModel* m = nullptr;
+  std::vector<GraspObject> objects;  // in body order
+  int table_geom = -1;
+  std::vector<int> obstacle_geoms;    // obstacle_<n>
+  std::vector<int> bin_geoms;         // children of body "bin"
+  std::vector<int> world_geoms;       // other static geoms the robot may hit (legs, stand, pedestal)
+  int bin_body = -1;
+  Vec3 bin_lo = Vec3::Zero(), bin_hi = Vec3::Zero();  // inside of the bin (world), above its floor
+  int tcp_site = -1;
+  int gripper_act = -1;
+  double grip_open = -0.4, grip_closed = 0.9;  // actuator ctrlrange
+  int gripper_base = -1;               // body; the gripper is its subtree
+  std::vector<char> robot_geom;        // per geom: 1 arm link, 2 gripper (palm, fingers, pads)
+  std::vector<char> pad_geom;          // per geom: 1 finger A pad/tip, 2 finger B or C pad/tip
+  double table_z = 0.7;                // table top height
+};
+
+// Reads the scene. Throws InputError naming what is missing.
+GraspScene grasp_scene_make(const mjModel* m);
+
+// Object pose from the simulation state.
+Vec3 object_pos(const GraspScene& s, const mjData* d, int k);
+Mat3 object_rot(const GraspScene& s, const mjData* d, int k);
+double object_speed(const GraspScene& s, const mjData* d, int k);
+
+// Index of the object whose geom is g, or -1.
+int object_of_geom(const GraspScene& s, int g);
+
+// Grasp orientation g_t for object k (paper eq. 8): gripper approach axis straight down, the
+// fingers' closing direction (gripper x) across the narrower horizontal side of a box, the yaw
+// chosen among the symmetric ones nearest to yaw_ref; a cylinder keeps yaw_ref.
+Mat3 grasp_rotation(const GraspObject& o, const Mat3& R_obj, double yaw_ref);
+// Gripper pointing down with yaw about world z (the tcp frame of the home keyframe at yaw 0).
+Mat3 gripper_down(double yaw);
+double gripper_yaw(const Mat3& R_tcp);
+
+// The object rests inside the bin: centre within the bin's inner box, slower than v_rest.
+bool object_in_bin(const GraspScene& s, const mjData* d, int k, double v_rest);
+
+// Colour order: the objects' indices sorted by the position of their colour in `order`, then
+// by name; objects whose colour is not listed are left out. Throws InputError for a colour
+// that no object has.
+std::vector<int> object_order(const GraspScene& s, const std::vector<std::string>& order);
+
+}  // namespace sa

@@ -1,0 +1,195 @@
+#include "grasp/operator_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sa {
+
+OperatorParams operator_params_from_config(Config& c) {
+  OperatorParams p;
+  const std::string k = "grasp.operator.";
+  p.delay = c.get(k + "delay", p.delay, Range{0, 2});
+  p.v_max = c.get(k + "v_max", p.v_max, kPositive);
+  p.dead_zone = c.get(k + "dead_zone", p.dead_zone, Range{0, 0.9});
+  p.sigma_motor = c.get(k + "sigma_motor", p.sigma_motor, kNonNegative);
+  p.sigma_tremor = c.get(k + "sigma_tremor", p.sigma_tremor, kNonNegative);
+  p.sigma_bias = c.get(k + "sigma_bias", p.sigma_bias, kNonNegative);
+  p.sigma_look = c.get(k + "sigma_look", p.sigma_look, kNonNegative);
+  p.k_fitts = c.get(k + "k_fitts", p.k_fitts, kPositive);
+  p.tau_steer = c.get(k + "tau_steer", p.tau_steer, kPositive);
+  p.c_climb = c.get(k + "c_climb", p.c_climb, kNonNegative);
+  p.tol_fine = c.get(k + "tol_fine", p.tol_fine, kPositive);
+  p.tol_coarse = c.get(k + "tol_coarse", p.tol_coarse, kPositive);
+  p.approach_height = c.get(k + "approach_height", p.approach_height, kPositive);
+  p.grasp_offset = c.get(k + "grasp_offset", p.grasp_offset, Range{-0.05, 0.05});
+  p.carry_height = c.get(k + "carry_height", p.carry_height, kPositive);
+  p.release_height = c.get(k + "release_height", p.release_height, kPositive);
+  p.close_time = c.get(k + "close_time", p.close_time, kNonNegative);
+  p.open_time = c.get(k + "open_time", p.open_time, kNonNegative);
+  p.lift_check = c.get(k + "lift_check", p.lift_check, kPositive);
+  p.max_attempts = c.get(k + "max_attempts", p.max_attempts, Range{1, 100});
+  return p;
+}
+
+OperatorModel::OperatorModel(const OperatorParams& p, const GraspScene& s, std::vector<int> order, double dt,
+                             std::uint64_t seed)
+    : p_(p), s_(s), order_(std::move(order)), dt_(dt), rng_(seed) {
+  bias_.resize(s.objects.size());
+  for (Vec3& b : bias_) b = p_.sigma_bias * Vec3(n01_(rng_), n01_(rng_), 0.25 * n01_(rng_));
+  fifo_.resize(static_cast<std::size_t>(std::lround(p_.delay / dt_)));
+  target_ = order_.empty() ? -1 : order_[0];
+  next_ = 1;
+  if (target_ < 0) phase_ = Phase::Done;
+}
+
+const char* OperatorModel::phase_name(Phase p) {
+  switch (p) {
+    case Phase::Approach: return "approach";
+    case Phase::Descend: return "descend";
+    case Phase::Close: return "close";
+    case Phase::Lift: return "lift";
+    case Phase::Carry: return "carry";
+    case Phase::Release: return "release";
+    case Phase::Done: return "done";
+  }
+  return "?";
+}
+
+int OperatorModel::target() const { return phase_ == Phase::Done ? -1 : target_; }
+
+Vec3 OperatorModel::perceived_object(const OperatorView& v, int k) {
+  return v.objects[k] + bias_[k] + p_.sigma_look * Vec3(n01_(rng_), n01_(rng_), n01_(rng_));
+}
+
+Vec3 OperatorModel::velocity_to(const Vec3& from, const Vec3& goal, double clearance) const {
+  Vec3 v = p_.k_fitts * (goal - from);
+  // Steering law, with a creep speed of a tenth of v_max so the operator never stalls.
+  const double cap = std::min(p_.v_max, std::max(0.1 * p_.v_max, clearance / p_.tau_steer));
+  const double n = v.norm();
+  if (n > cap) v *= cap / n;
+  return v;
+}
+
+void OperatorModel::next_object(const OperatorView& v) {
+  attempts_ = 0;
+  while (next_ < order_.size() && v.placed[order_[next_]]) ++next_;
+  if (next_ >= order_.size()) {
+    phase_ = Phase::Done;
+    target_ = -1;
+    return;
+  }
+  target_ = order_[next_++];
+  phase_ = Phase::Approach;
+}
+
+void OperatorModel::to_stick(const Vec3& v, OperatorCommand& c) {
+  for (int i = 0; i < 3; ++i) {
+    double a = v[i] / p_.v_max;
+    // The operator pushes past the dead zone it has learned, as soon as it means to move.
+    if (std::abs(a) > 0.02) a = std::copysign(p_.dead_zone + (1 - p_.dead_zone) * std::min(1.0, std::abs(a)), a);
+    a += n01_(rng_) * (p_.sigma_motor * std::abs(a) + p_.sigma_tremor);
+    c.stick[i] = std::clamp(a, -1.0, 1.0);
+  }
+}
+
+OperatorCommand OperatorModel::step(const OperatorView& view) {
+  const Vec3 tcp = view.tcp + p_.sigma_look * Vec3(n01_(rng_), n01_(rng_), n01_(rng_));
+  const double clearance = std::max(0.0, view.clearance + p_.sigma_look * n01_(rng_));
+  const double t = view.t;
+  Vec3 v = Vec3::Zero();
+  const auto enter = [&](Phase ph) {
+    phase_ = ph;
+    phase_t0_ = t;
+  };
+
+  if (phase_ != Phase::Done && phase_ != Phase::Carry && phase_ != Phase::Release && view.placed[target_])
+    next_object(view);  // it ended up in the bin anyway
+
+  switch (phase_) {
+    case Phase::Approach: {
+      grip_ = false;
+      const Vec3 obj = perceived_object(view, target_);
+      const Vec3 goal = obj + Vec3(0, 0, p_.approach_height);
+      v = velocity_to(tcp, goal, clearance);
+      // Moving sideways close to something: go up as well (the operator's own avoidance).
+      if (clearance < p_.c_climb) v.z() = std::max(v.z(), p_.v_max * (1 - clearance / p_.c_climb));
+      const Vec3 e = goal - tcp;
+      if (e.head<2>().norm() < p_.tol_fine && std::abs(e.z()) < p_.tol_coarse) enter(Phase::Descend);
+      break;
+    }
+    case Phase::Descend: {
+      grip_ = false;
+      const Vec3 goal = perceived_object(view, target_) + Vec3(0, 0, p_.grasp_offset);
+      v = velocity_to(tcp, goal, std::max(clearance, 0.02));
+      if ((goal - tcp).norm() < p_.tol_fine) {
+        enter(Phase::Close);
+        ++attempts_;
+        ++attempts_total_;
+      }
+      break;
+    }
+    case Phase::Close:
+      grip_ = true;
+      if (t - phase_t0_ >= p_.close_time) {
+        enter(Phase::Lift);
+        lift_z0_ = tcp.z();
+        obj_z0_ = perceived_object(view, target_).z();
+        hold_xy_ = tcp;
+      }
+      break;
+    case Phase::Lift: {
+      grip_ = true;
+      const Vec3 goal(hold_xy_.x(), hold_xy_.y(), s_.table_z + p_.carry_height);
+      v = velocity_to(tcp, goal, 1.0);
+      if (tcp.z() - lift_z0_ > p_.lift_check) {
+        if (perceived_object(view, target_).z() - obj_z0_ > 0.5 * p_.lift_check) {
+          enter(Phase::Carry);
+        } else {  // it did not come along: open and try again, or give up on it
+          ++failures_;
+          grip_ = false;
+          if (attempts_ >= p_.max_attempts)
+            next_object(view);
+          else
+            enter(Phase::Approach);
+        }
+      }
+      break;
+    }
+    case Phase::Carry: {
+      grip_ = true;
+      const Vec3 bin = 0.5 * (s_.bin_lo + s_.bin_hi);
+      const Vec3 goal(bin.x(), bin.y(), s_.bin_hi.z() + p_.release_height);
+      v = velocity_to(tcp, goal, clearance);
+      if (clearance < p_.c_climb) v.z() = std::max(v.z(), p_.v_max * (1 - clearance / p_.c_climb));
+      if (perceived_object(view, target_).z() < tcp.z() - 0.1) {  // dropped on the way
+        ++failures_;
+        grip_ = false;
+        if (attempts_ >= p_.max_attempts)
+          next_object(view);
+        else
+          enter(Phase::Approach);
+      } else if ((goal - tcp).norm() < p_.tol_coarse) {
+        enter(Phase::Release);
+      }
+      break;
+    }
+    case Phase::Release:
+      grip_ = false;
+      if (t - phase_t0_ >= p_.open_time) next_object(view);
+      break;
+    case Phase::Done:
+      grip_ = false;
+      break;
+  }
+
+  OperatorCommand c;
+  c.grip = grip_;
+  if (phase_ != Phase::Done) to_stick(v, c);
+  if (fifo_.empty()) return c;
+  const OperatorCommand out = fifo_[fifo_head_];
+  fifo_[fifo_head_] = c;
+  fifo_head_ = (fifo_head_ + 1) % fifo_.size();
+  return out;
+}
+
+}  // namespace sa
