@@ -46,7 +46,8 @@ void BM_KinematicsJacobian(benchmark::State& state) {
 }
 BENCHMARK(BM_KinematicsJacobian);
 
-// A spraying cycle: the target walks sideways along the wall one step per cycle, the arm follows
+// A spraying cycle: the operator input h walks back and forth along a 0.2 m line on the wall at
+// 0.2 m/s (g_H pulls the aim point to it, as in a job), the arm follows
 // (x_t = previous command), `points` history points lie on the wall in a band below the path.
 void BM_Cycle(benchmark::State& state) {
   const Mode mode = static_cast<Mode>(state.range(0));
@@ -78,11 +79,12 @@ void BM_Cycle(benchmark::State& state) {
   int cycle = 0, failures = 0;
   CycleReport r;
   for (auto _ : state) {
-    const double step = 0.004 * ((cycle / 50) % 2 ? -1 : 1);  // back and forth, 0.2 m/s
+    const int phase = cycle % 100;
+    const double along = 0.004 * (phase < 50 ? phase : 100 - phase) - 0.1;  // triangle wave, m
     const Command cmd = cycle_run(task.problem, *solver, x_t, 0.02, [&] {
       eff_frame_eval(s.arm, k, s.nozzle, x_t, f);
       const Vec3 phi = f.o + task.standoff.delta * f.axis();  // planar stand-in for the ray hit
-      const Vec3 h = phi + step * side;
+      const Vec3 h = center + along * side;
       task.set_goal(phi + control_input(mode, mod, history, h, phi), d);
       return true;
     }, r);

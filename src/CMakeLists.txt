@@ -1,3 +1,7 @@
+# NLopt (SLSQP backend). Debian ships two configs named NLopt (nlopt, nlopt_cxx); either sets
+# NLOPT_LIBRARIES to its target, and both export the C API used here.
+find_package(NLopt 2.7 REQUIRED CONFIG)
+
 # The library: everything but main(), so tests and benchmarks link the same code as the CLI.
 add_library(sabench_lib STATIC
   util/config.cpp
@@ -11,6 +15,7 @@ add_library(sabench_lib STATIC
   core/problem.cpp
   core/solver.cpp
   core/solver_ipopt.cpp
+  core/solver_slsqp.cpp
   core/history.cpp
   core/modulation.cpp
   core/mode.cpp
@@ -22,6 +27,11 @@ add_library(sabench_lib STATIC
   spray/coverage_metrics.cpp
   spray/coverage_image.cpp
   grasp/grasp_task.cpp
+  grasp/grasp_scene.cpp
+  grasp/collision_map.cpp
+  grasp/operator_model.cpp
+  grasp/command_source.cpp
+  grasp/grasp_run.cpp
 )
 target_include_directories(sabench_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(sabench_lib PRIVATE ${SABENCH_WARNINGS})
@@ -29,11 +39,13 @@ target_compile_definitions(sabench_lib PUBLIC SABENCH_SCENE_DIR="${SABENCH_SCENE
 target_link_libraries(sabench_lib PUBLIC
   mujoco::mujoco Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
   PNG::PNG PkgConfig::IPOPT PkgConfig::OSMESA)
+target_link_libraries(sabench_lib PUBLIC ${NLOPT_LIBRARIES})
 
 add_executable(sabench
   cli/main.cpp
   cli/common.cpp
   cli/cmd_render.cpp
+  cli/cmd_grasp.cpp
   cli/cmd_spray.cpp
 )
 target_compile_options(sabench PRIVATE ${SABENCH_WARNINGS})

@@ -4,13 +4,16 @@ add_executable(sabench_tests
   test_terms.cpp
   test_modulation.cpp
   test_problem.cpp
+  test_solvers.cpp
   test_spray.cpp
   test_deposition.cpp
   test_scenes.cpp
   test_render.cpp
+  test_grasp.cpp
 )
 target_compile_options(sabench_tests PRIVATE ${SABENCH_WARNINGS})
 target_link_libraries(sabench_tests PRIVATE sabench_lib GTest::gtest_main)
+target_compile_definitions(sabench_tests PRIVATE SABENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 include(GoogleTest)
 gtest_discover_tests(sabench_tests DISCOVERY_TIMEOUT 60)
 

@@ -24,6 +24,7 @@ Config load_config(const RunOptions& o);
 
 // Subcommands, one file each.
 void add_render_command(CLI::App& app);
+void add_grasp_command(CLI::App& app);
 void add_spray_command(CLI::App& app);
 
 }  // namespace sa

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   CLI::App app{"sabench: benchmark harness for shared autonomy (Mower et al., RO-MAN 2019)"};
   app.require_subcommand(1);
   sa::add_render_command(app);
+  sa::add_grasp_command(app);
   sa::add_spray_command(app);
 
   try {

@@ -33,10 +33,12 @@ class Solver {
   virtual void reset() = 0;
 };
 
-// The backend named by solver.backend ("ipopt"), configured from solver.* and its own section
-// (ipopt.<option> = value). Throws InputError on an unknown backend or option.
+// The backend named by solver.backend ("ipopt" or "slsqp"), configured from solver.* and its own
+// section (ipopt.<option> = value, slsqp.<option> = value). Throws InputError on an unknown
+// backend or option.
 std::unique_ptr<Solver> solver_make(Config& c);
 
 std::unique_ptr<Solver> ipopt_solver_make(const SolverLimits& limits, Config& c);
+std::unique_ptr<Solver> slsqp_solver_make(const SolverLimits& limits, Config& c);
 
 }  // namespace sa

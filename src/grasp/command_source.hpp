@@ -41,6 +41,10 @@ class CommandSource {
   virtual int target() const { return -1; }
   // Whether the run must keep pace with the wall clock (a person at the controls).
   virtual bool realtime() const { return false; }
+  // The simulated operator has gone through its whole plan.
+  virtual bool finished() const { return false; }
+  // The simulated operator's phase (OperatorModel::Phase), else -1.
+  virtual int phase() const { return -1; }
 };
 
 class SimulatedOperator final : public CommandSource {
@@ -50,6 +54,8 @@ class SimulatedOperator final : public CommandSource {
   const char* name() const override { return "simulated"; }
   bool next(const OperatorView& view, GripCommand& c) override;
   int target() const override { return model_.target(); }
+  bool finished() const override { return model_.done(); }
+  int phase() const override { return static_cast<int>(model_.phase()); }
   const OperatorModel& model() const { return model_; }
 
  private:

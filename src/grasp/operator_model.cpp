@@ -175,7 +175,15 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
     }
     case Phase::Release:
       grip_ = false;
-      if (t - phase_t0_ >= p_.open_time) next_object(view);
+      if (t - phase_t0_ >= p_.open_time && view.placed[target_]) {
+        next_object(view);
+      } else if (t - phase_t0_ >= p_.open_time + 1.5) {  // it missed the bin: go and get it again
+        ++failures_;
+        if (attempts_ >= p_.max_attempts)
+          next_object(view);
+        else
+          enter(Phase::Approach);
+      }
       break;
     case Phase::Done:
       grip_ = false;

@@ -11,7 +11,8 @@ SprayTask::SprayTask(const Arm& arm, int nozzle_site, Mode mode, const Vec7& x_h
                      Config& c)
     : problem(arm, nozzle_site) {
   standoff.delta = c.get("task.standoff", standoff_default, kPositive);
-  gaze_at.psi = c.get("task.psi", 0.35, Range{0, 1.5, true});
+  // 0.25 rad (14 deg): a shotcrete-like cone, footprint radius 7 cm at the 0.28 m standoff.
+  gaze_at.psi = c.get("task.psi", 0.25, Range{0, 1.5, true});
   avoid.r = c.get("task.avoid_radius", 0.03, kPositive);
   const auto x_n = c.get("task.nominal", std::vector<double>(x_home.begin(), x_home.end()), kAnyNumber, kArmDof);
   nominal.x_n = Eigen::Map<const Vec7>(x_n.data());

@@ -1,0 +1,252 @@
+// The grasping experiment: physical pick-and-place in both modes, a held object at full speed,
+// exact replay of a recorded command log, and the command log's input validation.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "grasp/grasp_run.hpp"
+#include "util/error.hpp"
+
+namespace sa {
+namespace {
+
+const std::string kData = std::string(SABENCH_TEST_DATA_DIR);
+
+Config short_config(const std::string& mode, int objects, double time_limit) {
+  Config c;
+  c.set("grasp.mode=\"" + mode + "\"");
+  c.set("grasp.objects=" + std::to_string(objects));
+  c.set("grasp.time_limit=" + std::to_string(time_limit));
+  c.set("grasp.render=false");
+  return c;
+}
+
+class GraspModes : public ::testing::TestWithParam<const char*> {};
+
+// The simulated operator clears two objects into the bin with physics on (no assist).
+TEST_P(GraspModes, ScriptedTrialPlacesTwoObjects) {
+  Config c = short_config(GetParam(), 2, 40);
+  const GraspOptions o = grasp_options_from_config(c);
+  GraspEnv env(o, c);
+  c.finish();
+  auto src = command_source_make(env, 1);
+  GraspTrial trial(env, *src, 1, 1);
+  trial.run();
+  const TrialResult& r = trial.result();
+  std::printf("[ %s ] %s: %d/%d placed in %.2f s, %d collisions, %d grasps (%d failed), %.1f iterations/solve\n",
+              GetParam(), r.stop_reason.c_str(), r.objects_placed, r.objects_target, r.completion_time,
+              r.collisions(), r.grasp_attempts, r.grasp_failures, r.iterations_mean);
+  EXPECT_EQ(r.stop_reason, "completed");
+  EXPECT_GE(r.objects_placed, 2);
+  EXPECT_EQ(r.bad_input_cycles, 0);
+  EXPECT_LT(r.held_cycles, r.cycles / 20);
+  // Placed means resting inside the bin.
+  const GraspScene& s = env.scene();
+  for (int k : env.order()) {
+    const Vec3 p = object_pos(s, trial.data(), k);
+    EXPECT_GT(p.z(), s.bin_lo.z() - 0.01) << s.objects[k].name;
+    EXPECT_LT(p.z(), s.bin_hi.z()) << s.objects[k].name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Grasp, GraspModes, ::testing::Values("direct", "modulation"));
+
+// The simulated operator until the object is lifted, then the fastest the controller allows
+// (|u_t| = u_max per cycle, 1 m/s) back and forth along y and x with the grip closed.
+class ShakeSource final : public CommandSource {
+ public:
+  ShakeSource(SimulatedOperator& op) : op_(op) {}
+  const char* name() const override { return "shake"; }
+  int target() const override { return shaking_ ? -1 : op_.target(); }
+  bool next(const OperatorView& view, GripCommand& c) override {
+    if (!shaking_) {
+      op_.next(view, c);
+      if (op_.model().phase() == OperatorModel::Phase::Carry) {
+        shaking_ = true;
+        t0_ = view.t;
+      }
+      return true;
+    }
+    const double s = view.t - t0_;
+    const double v = 1.0;
+    c.grip = true;
+    c.v = s < 0.3 ? Vec3(0, 0, v) : s < 0.6 ? Vec3(0, v, 0) : s < 1.0 ? Vec3(0, -v, 0) : s < 1.3 ? Vec3(-v, 0, 0) : s < 1.6 ? Vec3(v, 0, 0) : Vec3::Zero();
+    return s < 2.6;  // 1 s at rest at the end
+  }
+  bool shaking_ = false;
+  double t0_ = 0;
+
+ private:
+  SimulatedOperator& op_;
+};
+
+TEST(Grasp, HeldObjectStaysInGripperAtFullSpeed) {
+  Config c = short_config("direct", 1, 30);
+  c.set("grasp.operator.delay=0");
+  const GraspOptions o = grasp_options_from_config(c);
+  GraspEnv env(o, c);
+  c.finish();
+  SimulatedOperator op(o.op, env.scene(), env.order(), o.dt, 3);
+  ShakeSource src(op);
+  GraspTrial trial(env, src, 1, 3);
+  const int k = env.order()[0];
+  double peak = 0, worst_offset = 0;
+  Vec3 prev = Vec3::Zero();
+  while (trial.step()) {
+    const Vec3 tcp = trial.rows().back().tcp;
+    if (src.shaking_) {
+      peak = std::max(peak, (tcp - prev).norm() / o.dt);
+      const Vec3 p = object_pos(env.scene(), trial.data(), k);
+      worst_offset = std::max(worst_offset, (p - tcp).norm());
+    }
+    prev = tcp;
+  }
+  ASSERT_TRUE(src.shaking_) << "the operator never lifted the object: " << trial.result().stop_reason;
+  EXPECT_EQ(trial.result().stop_reason, "source_ended");
+  std::printf("[ shake ] peak tcp speed %.2f m/s, object within %.3f m of the tcp, held by %d\n", peak, worst_offset,
+              trial.held_object());
+  EXPECT_GT(peak, 0.6);
+  EXPECT_EQ(trial.held_object(), k);
+  EXPECT_LT(worst_offset, 0.03);
+  EXPECT_GT(object_pos(env.scene(), trial.data(), k).z(), env.scene().table_z + 0.1);
+}
+
+TEST(Grasp, ReplayingACommandLogTwiceIsIdentical) {
+  std::string csv[2];
+  for (std::string& out : csv) {
+    Config c = short_config("modulation", 1, 30);
+    c.set("grasp.source=\"replay\"");
+    c.set("grasp.log=\"" + kData + "/grasp_log.csv\"");
+    const GraspOptions o = grasp_options_from_config(c);
+    GraspEnv env(o, c);
+    c.finish();
+    auto src = command_source_make(env, 1);
+    GraspTrial trial(env, *src, 1, 1);
+    trial.run();
+    EXPECT_EQ(trial.result().stop_reason, "source_ended");
+    EXPECT_GT(trial.result().cycles, 300);
+    out = cycle_csv(trial.rows(), /*timing=*/false);
+  }
+  EXPECT_EQ(csv[0], csv[1]);
+}
+
+TEST(Grasp, SameSeedSameTrajectory) {
+  std::string csv[2];
+  for (std::string& out : csv) {
+    Config c = short_config("direct", 1, 5);
+    const GraspOptions o = grasp_options_from_config(c);
+    GraspEnv env(o, c);
+    auto src = command_source_make(env, 7);
+    GraspTrial trial(env, *src, 1, 7);
+    trial.run();
+    out = cycle_csv(trial.rows(), false);
+  }
+  EXPECT_EQ(csv[0], csv[1]);
+}
+
+std::string write_tmp(const std::string& name, const std::string& text) {
+  const std::string p = (std::filesystem::temp_directory_path() / ("sabench_grasp_" + name)).string();
+  std::ofstream(p) << text;
+  return p;
+}
+
+void expect_log_error(const std::string& name, const std::string& text, const std::string& what) {
+  const std::string p = write_tmp(name, text);
+  try {
+    command_log_load(p);
+    ADD_FAILURE() << name << ": no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(p + ":"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(p);
+}
+
+TEST(CommandLog, RejectsBadInputNamingFileAndLine) {
+  expect_log_error("empty.csv", "", "empty file");
+  expect_log_error("header.csv", "time,x,y,z,g\n0,0,0,0,0\n", "expected 't,vx,vy,vz,grip'");
+  expect_log_error("norows.csv", "t,vx,vy,vz,grip\n", "no rows");
+  expect_log_error("short.csv", "t,vx,vy,vz,grip\n0,0,0,0\n", ":2: row '0,0,0,0': expected 5");
+  expect_log_error("word.csv", "t,vx,vy,vz,grip\n0,0,0,0,0\n0.02,fast,0,0,0\n", ":3: vx 'fast': expected a number");
+  expect_log_error("nan.csv", "t,vx,vy,vz,grip\n0,nan,0,0,0\n", ":2: vx 'nan': expected a finite number");
+  expect_log_error("inf.csv", "t,vx,vy,vz,grip\n0,0,0,inf,0\n", "vz 'inf': expected a finite number");
+  expect_log_error("grip.csv", "t,vx,vy,vz,grip\n0,0,0,0,2\n", "grip '2': expected 0 (open) or 1");
+  expect_log_error("back.csv", "t,vx,vy,vz,grip\n0.04,0,0,0,0\n0.02,0,0,0,0\n", ":3: t 0.02 goes backwards");
+}
+
+TEST(CommandLog, RoundTripsAndHoldsSamples) {
+  std::vector<LogRow> rows{{0.0, Vec3(0.1, -0.2, 0.3), false}, {0.04, Vec3(1.0 / 3, 0, 0), true}};
+  const std::string p = write_tmp("rt.csv", "# comment\n" + command_log_format(rows));
+  const auto back = command_log_load(p);
+  std::filesystem::remove(p);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].v.x(), 1.0 / 3);
+  EXPECT_TRUE(back[1].grip);
+  LogReplay replay(back, 0.02);
+  OperatorView v;
+  GripCommand c;
+  for (double t : {0.0, 0.02}) {
+    v.t = t;
+    ASSERT_TRUE(replay.next(v, c));
+    EXPECT_EQ(c.v.x(), 0.1);  // held until the next row
+  }
+  v.t = 0.04;
+  ASSERT_TRUE(replay.next(v, c));
+  EXPECT_TRUE(c.grip);
+  v.t = 0.06;
+  EXPECT_FALSE(replay.next(v, c));  // one cycle after the last row
+}
+
+TEST(Gamepad, DeadZoneAndSaturation) {
+  Gamepad pad{0.25, 0.1};
+  EXPECT_EQ(pad.velocity(Vec3(0.05, -0.09, 0)).norm(), 0.0);
+  EXPECT_NEAR(pad.velocity(Vec3(0.55, 0, 0)).x(), 0.125, 1e-12);
+  EXPECT_NEAR(pad.velocity(Vec3(0, -3, 0)).y(), -0.25, 1e-12);
+}
+
+TEST(GraspScene, GraspOrientationPointsDownAcrossTheNarrowSide) {
+  ModelPtr m = scene_load("grasp");
+  const GraspScene s = grasp_scene_make(m.get());
+  DataPtr d = data_make(m.get());
+  scene_reset(m.get(), d.get());
+  for (std::size_t k = 0; k < s.objects.size(); ++k) {
+    const GraspObject& o = s.objects[k];
+    const Mat3 Ro = object_rot(s, d.get(), static_cast<int>(k));
+    const Mat3 R = grasp_rotation(o, Ro, 0.3);
+    EXPECT_NEAR(R.col(2).z(), -1.0, 1e-12) << o.name;
+    if (!o.cylinder) {
+      const Vec3 narrow = Ro.col(o.half.y() < o.half.x() - 1e-6 ? 1 : 0);
+      EXPECT_NEAR(std::abs(R.col(0).dot(narrow)), 1.0, 1e-9) << o.name;
+    }
+  }
+  EXPECT_EQ(s.objects.size(), 6u);
+  EXPECT_NEAR(s.table_z, 0.7, 1e-9);
+  EXPECT_NEAR(s.bin_lo.z(), 0.6, 1e-9);
+}
+
+TEST(CollisionMap, LeavesOutTheExcludedObjectAndTheTableUnderIt) {
+  ModelPtr m = scene_load("grasp");
+  const GraspScene s = grasp_scene_make(m.get());
+  DataPtr d = data_make(m.get());
+  scene_reset(m.get(), d.get());
+  CollisionMap map(s, CollisionMapOptions{});
+  map.update(d.get());
+  History all, some;
+  EXPECT_TRUE(map.fill(all, -1));
+  EXPECT_FALSE(map.fill(all, -1));  // nothing changed: not rebuilt
+  EXPECT_EQ(all.size(), map.size());
+  CollisionMap map2(s, CollisionMapOptions{});
+  map2.update(d.get());
+  map2.fill(some, 0);
+  EXPECT_LT(some.size(), all.size());
+  const Vec3 above = object_pos(s, d.get(), 0) + Vec3(0, 0, 0.04);
+  EXPECT_LT(map.clearance(above, -1, 1.0), 0.03);   // the object itself is close
+  EXPECT_GT(map.clearance(above, 0, 1.0), 0.06);    // without it and its table patch: far
+}
+
+}  // namespace
+}  // namespace sa

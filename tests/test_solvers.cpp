@@ -1,0 +1,168 @@
+// The solver backends against each other: SLSQP (NLopt) and Ipopt reach the same optimum on the
+// reference cycles of every mode and on a grasp problem, both within bounds and constraints; the
+// SLSQP limits, status words and options.
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/solver.hpp"
+#include "fixtures.hpp"
+#include "util/error.hpp"
+
+namespace sa {
+namespace {
+
+std::unique_ptr<Solver> make(const std::string& backend, const std::vector<std::string>& sets = {}) {
+  Config c;
+  c.set("solver.backend=\"" + backend + "\"");
+  for (const auto& s : sets) c.set(s);
+  auto solver = solver_make(c);
+  c.finish();  // every key given was read
+  return solver;
+}
+
+bool within_bounds(const Problem& p, const Vec7& x) {
+  return (x.array() >= p.lo().array()).all() && (x.array() <= p.hi().array()).all();
+}
+
+struct Solved {
+  Vec7 x;
+  SolveStats s;
+};
+
+Solved solve(Solver& solver, Problem& p, const Vec7& x0) {
+  Solved r{x0, {}};
+  r.s = solver.solve(p, r.x);
+  return r;
+}
+
+// Both backends from the same warm start; checks feasibility of each and agreement of the two.
+// Tolerances from measurements on these problems (printed below): |x_slsqp - x_ipopt| was at most
+// 2e-6 rad and the relative cost difference at most 2e-9 with Ipopt's tol 1e-6 and SLSQP's
+// ftol_rel 1e-10; the bounds below leave a factor of about 10 over that.
+void expect_same_optimum(Problem& p, const Vec7& x0, const char* what) {
+  auto ipopt = make("ipopt");
+  auto slsqp = make("slsqp");
+  const Solved a = solve(*ipopt, p, x0);
+  const Solved b = solve(*slsqp, p, x0);
+  ASSERT_TRUE(a.s.ok) << a.s.status;
+  ASSERT_TRUE(b.s.ok) << b.s.status;
+  // SLSQP keeps its iterates inside the box; Ipopt's interior point may touch it to rounding.
+  EXPECT_TRUE(within_bounds(p, b.x));
+  EXPECT_LE(a.s.violation, 1e-6);
+  EXPECT_LE(b.s.violation, 1e-8);
+  const double dx = (b.x - a.x).cwiseAbs().maxCoeff();
+  const double dcost = std::abs(b.s.cost - a.s.cost) / std::max(std::abs(a.s.cost), 1e-12);
+  std::printf("[ %s ] ipopt %d iterations, slsqp %d evaluations; max|dx| %.2e rad, rel. cost diff %.2e, "
+              "cost %.6e\n",
+              what, a.s.iterations, b.s.iterations, dx, dcost, a.s.cost);
+  ::testing::Test::RecordProperty("ipopt_iterations", a.s.iterations);
+  ::testing::Test::RecordProperty("slsqp_evaluations", b.s.iterations);
+  EXPECT_LT(dx, 2e-5);
+  EXPECT_LT(dcost, 2e-8);
+}
+
+class SameOptimum : public ::testing::TestWithParam<Mode> {};
+
+TEST_P(SameOptimum, OnTheSprayReferenceCycle) {
+  SprayFixture s(GetParam());
+  Problem& p = s.task->problem;
+  expect_same_optimum(p, s.x_t, mode_name(GetParam()));
+  if (GetParam() == Mode::Constraint) {
+    // The points sit where the axis wants to go: some avoid constraints must be active.
+    auto slsqp = make("slsqp");
+    const Solved b = solve(*slsqp, p, s.x_t);
+    p.eval(b.x);
+    int active = 0;
+    for (Eigen::Index j = 2; j < p.g().size(); ++j) active += p.g()[j] > -1e-6;
+    EXPECT_GT(active, 0);
+  }
+}
+
+std::string mode_test_name(const ::testing::TestParamInfo<Mode>& p) { return mode_name(p.param); }
+
+INSTANTIATE_TEST_SUITE_P(Modes, SameOptimum, ::testing::Values(Mode::Direct, Mode::Modulation, Mode::Constraint),
+                         mode_test_name);
+
+TEST(SameOptimum, OnAGraspProblem) {
+  GraspFixture g;
+  expect_same_optimum(g.task->problem, g.x_t, "grasp");
+}
+
+TEST(Slsqp, WarmStartFromTheSolutionIsNotHarder) {
+  SprayFixture s(Mode::Constraint);
+  auto solver = make("slsqp");
+  const Solved first = solve(*solver, s.task->problem, s.x_t);
+  ASSERT_TRUE(first.s.ok) << first.s.status;
+  const Solved again = solve(*solver, s.task->problem, first.x);
+  EXPECT_TRUE(again.s.ok) << again.s.status;
+  EXPECT_LE(again.s.iterations, first.s.iterations);
+  EXPECT_LT((again.x - first.x).norm(), 1e-5);
+}
+
+TEST(Slsqp, ConstraintCountChangesBetweenSolves) {
+  // The nlopt_opt is reused while the number of rows stays and rebuilt when it changes: each
+  // solve must match a fresh solver on the same problem.
+  SprayFixture s(Mode::Constraint);
+  Problem& p = s.task->problem;
+  auto reused = make("slsqp");
+  for (int n : {12, 13, 13, 5, 0, 12}) {
+    std::vector<Vec3> points(s.points.begin(), s.points.begin() + std::min(n, 12));
+    if (n == 13) points.push_back(s.points[0] + Vec3(0, 0, 0.2));
+    s.task->avoid.points = points;  // a view: points outlives the solves below
+    const Solved a = solve(*reused, p, s.x_t);
+    EXPECT_EQ(p.n_constraints(), 2 + n);
+    const Solved b = solve(*make("slsqp"), p, s.x_t);
+    EXPECT_TRUE(a.s.ok) << n << ": " << a.s.status;
+    EXPECT_EQ(a.x, b.x) << n;
+    EXPECT_EQ(a.s.iterations, b.s.iterations) << n;
+  }
+}
+
+TEST(Slsqp, IterationLimitIsAFailure) {
+  SprayFixture s(Mode::Direct);
+  auto solver = make("slsqp", {"solver.max_iter=2"});
+  const Solved r = solve(*solver, s.task->problem, s.x_t);
+  EXPECT_FALSE(r.s.ok);
+  EXPECT_EQ(r.s.status, "max_iter");
+  EXPECT_EQ(r.s.iterations, 2);
+  EXPECT_TRUE(within_bounds(s.task->problem, r.x));
+}
+
+TEST(Slsqp, TimeLimitIsAFailure) {
+  SprayFixture s(Mode::Constraint);
+  auto solver = make("slsqp", {"solver.time_limit=1e-9"});
+  const Solved r = solve(*solver, s.task->problem, s.x_t);
+  EXPECT_FALSE(r.s.ok);
+  EXPECT_EQ(r.s.status, "time_limit");
+  EXPECT_EQ(r.s.iterations, 1);  // stopped in the first objective evaluation
+  EXPECT_TRUE(r.x.allFinite());
+}
+
+TEST(Slsqp, WarmStartOutsideTheBoundsIsClamped) {
+  SprayFixture s(Mode::Direct);
+  auto solver = make("slsqp");
+  const Solved r = solve(*solver, s.task->problem, s.x_t + Vec7::Constant(1.0));
+  EXPECT_TRUE(r.s.ok) << r.s.status;
+  EXPECT_TRUE(within_bounds(s.task->problem, r.x));
+}
+
+TEST(Slsqp, SelectedByNameWithItsOptions) {
+  EXPECT_STREQ(make("slsqp")->name(), "slsqp");
+  EXPECT_STREQ(make("ipopt")->name(), "ipopt");
+  EXPECT_STREQ(make("slsqp", {"slsqp.ftol_rel=1e-8", "slsqp.xtol_rel=0", "slsqp.ftol_abs=1e-12",
+                              "slsqp.xtol_abs=1e-9", "slsqp.constraint_tol=1e-7"})
+                   ->name(),
+               "slsqp");
+  EXPECT_THROW(make("snopt"), InputError);
+}
+
+TEST(Slsqp, UnknownOrBadOptionIsAnInputError) {
+  EXPECT_THROW(make("slsqp", {"slsqp.no_such_option=1"}), InputError);
+  EXPECT_THROW(make("slsqp", {"slsqp.ftol_rel=\"tight\""}), InputError);
+  EXPECT_THROW(make("slsqp", {"slsqp.xtol_rel=-1"}), InputError);
+}
+
+}  // namespace
+}  // namespace sa
