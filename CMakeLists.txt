@@ -14,9 +14,12 @@ endif()
 
 option(SABENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(SABENCH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # No recovery: undefined behaviour fails the test that hit it instead of printing a line.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer harnesses in tests/fuzz (clang only); scripts/fuzz builds and runs them.
+option(SABENCH_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 
 find_package(mujoco REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

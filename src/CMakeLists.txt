@@ -12,6 +12,7 @@ add_library(sabench_lib STATIC
   robot/actuation.cpp
   render/offscreen.cpp
   core/frame.cpp
+  core/avoid_screen.cpp
   core/problem.cpp
   core/solver.cpp
   core/solver_ipopt.cpp
@@ -32,7 +33,21 @@ add_library(sabench_lib STATIC
   grasp/operator_model.cpp
   grasp/command_source.cpp
   grasp/grasp_run.cpp
+  harness/atomic_file.cpp
+  harness/shard.cpp
+  harness/sweep_file.cpp
+  harness/sweep_plan.cpp
+  harness/sweep_dir.cpp
+  harness/run_process.cpp
+  harness/progress.cpp
+  harness/machine_context.cpp
+  harness/sweep_results.cpp
+  harness/sweep_run.cpp
+  harness/merge.cpp
 )
+# Only the files that report where they were built from get these (others need no rebuild).
+set_source_files_properties(harness/machine_context.cpp cli/cmd_reproduce.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SABENCH_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";SABENCH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 target_include_directories(sabench_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(sabench_lib PRIVATE ${SABENCH_WARNINGS})
 target_compile_definitions(sabench_lib PUBLIC SABENCH_SCENE_DIR="${SABENCH_SCENE_DIR}")
@@ -47,6 +62,9 @@ add_executable(sabench
   cli/cmd_render.cpp
   cli/cmd_grasp.cpp
   cli/cmd_spray.cpp
+  cli/cmd_sweep.cpp
+  cli/cmd_merge.cpp
+  cli/cmd_reproduce.cpp
 )
 target_compile_options(sabench PRIVATE ${SABENCH_WARNINGS})
 target_link_libraries(sabench PRIVATE sabench_lib CLI11::CLI11)

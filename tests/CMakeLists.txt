@@ -5,11 +5,14 @@ add_executable(sabench_tests
   test_modulation.cpp
   test_problem.cpp
   test_solvers.cpp
+  test_screen.cpp
   test_spray.cpp
   test_deposition.cpp
   test_scenes.cpp
   test_render.cpp
   test_grasp.cpp
+  test_sweep.cpp
+  test_reliability.cpp
 )
 target_compile_options(sabench_tests PRIVATE ${SABENCH_WARNINGS})
 target_link_libraries(sabench_tests PRIVATE sabench_lib GTest::gtest_main)
@@ -17,5 +20,22 @@ target_compile_definitions(sabench_tests PRIVATE SABENCH_TEST_DATA_DIR="${CMAKE_
 include(GoogleTest)
 gtest_discover_tests(sabench_tests DISCOVERY_TIMEOUT 60)
 
+if(SABENCH_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # Command-line behaviour is tested through the real binary.
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:sabench>)
+# Bad input (config, --set, scenes, operator logs, output dirs) and run-time faults (solver
+# failures, simulation instability): exit codes, messages, nothing written or lost (README "Reliability").
+add_test(NAME bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.sh $<TARGET_FILE:sabench>)
+set_tests_properties(bad_input PROPERTIES TIMEOUT 300)
+# Sweeps through the real binary: resume, shards and merge, --jobs, SIGINT/SIGTERM/SIGKILL.
+add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_cli.sh $<TARGET_FILE:sabench>)
+set_tests_properties(sweep_cli PROPERTIES TIMEOUT 300)
+
+# Timing ratios (cycle time in kinematics+Jacobian evaluations, screened against full, g_A growth)
+# measured in one run against results/baseline/timing.json, with a generous factor: never an
+# absolute wall time. Serial, so the other tests do not share its cores.
+add_test(NAME timing_ratios COMMAND $<TARGET_FILE:sabench-ratios> --check ${PROJECT_SOURCE_DIR}/results/baseline/timing.json --factor 3)
+set_tests_properties(timing_ratios PROPERTIES RUN_SERIAL TRUE)

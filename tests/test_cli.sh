@@ -32,7 +32,7 @@ printf '[render]\nwidth = "wide"\n' >"$tmp/type.toml"
 
 expect 2 "scene 'no/such/scene.xml': no such file" -- "$sabench" render --scene no/such/scene.xml --out "$tmp/a.png"
 expect 2 "not a valid MJCF model" -- "$sabench" render --scene "$tmp/malformed.xml" --out "$tmp/a.png"
-expect 2 "scene has no site named 'flange'" -- "$sabench" render --scene "$tmp/spray.xml" --out "$tmp/a.png"
+expect 2 "scene '$tmp/spray.xml' has no site named 'flange'" -- "$sabench" render --scene "$tmp/spray.xml" --out "$tmp/a.png"
 expect 2 "unknown key 'render.nope'" -- "$sabench" render --scene spray --set render.nope=1 --out "$tmp/a.png"
 expect 2 "--set 'render.width': expected key=value" -- "$sabench" render --set render.width --out "$tmp/a.png"
 expect 2 "$tmp/typo.toml:2: unknown key 'render.widht'" -- "$sabench" render --config "$tmp/typo.toml" --out "$tmp/a.png"

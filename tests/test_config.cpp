@@ -75,6 +75,60 @@ TEST(Config, WrongTypeAndRange) {
             std::string::npos);
 }
 
+// Issue 8: a type error shows the bad value, and a --set that made a value into a table is named
+// (it was reported as "default").
+TEST(Config, TypeErrorsShowTheValueAndTheSetString) {
+  Config c = Config::load(write_temp("sa_cfg6.toml", "r = \"many\"\nb = 1\n"));
+  EXPECT_NE(error_of([&] { c.get("r", 1); }).find(":1: key 'r': expected an integer, got string 'many'"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { c.get("b", true); }).find(":2: key 'b': expected true or false, got integer 1"),
+            std::string::npos);
+  c.set("task.psi.x=3");
+  EXPECT_NE(error_of([&] { c.get("task.psi", 1.0); }).find("--set task.psi.x=3: key 'task.psi'"), std::string::npos)
+      << error_of([&] { c.get("task.psi", 1.0); });
+  c.set("s=1e400");  // not a TOML number: taken as a bare string, and shown
+  EXPECT_NE(error_of([&] { c.get("s", 1.0); }).find("got string '1e400'"), std::string::npos);
+}
+
+// Regressions found by tests/fuzz/fuzz_config (their inputs are in tests/fuzz/corpus/config/crash-*).
+TEST(Config, ValueAndTableReadsOfOneKeyDoNotThrowFromTheRecord) {
+  Config c;  // "a" read as a value, then "a.b" (and a section): nlohmann threw type_error
+  EXPECT_EQ(c.get("a", 0.5), 0.5);
+  EXPECT_EQ(c.get("a.b", 2), 2);
+  EXPECT_TRUE(c.section("a").empty());
+  c.get("v", std::vector<double>{1, 2});
+  EXPECT_EQ(c.get("v.w", 3.0), 3.0);
+  EXPECT_NO_THROW(c.used().dump());
+}
+
+TEST(Config, SetRejectsInvalidUtf8AndSeveralValues) {
+  Config c;  // a bare word with an invalid byte made used().dump() (metrics.json) throw
+  EXPECT_NE(error_of([&] { c.set("x.y=\x9fw\""); }).find("--set 'x.y=\x9fw\"': the value is not valid UTF-8"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("x=\xc0\xaf"); }).find("not valid UTF-8"), std::string::npos);  // overlong '/'
+  EXPECT_NE(error_of([&] { c.set("x=1\nw = 2"); }).find("expected a single value"), std::string::npos);
+  c.set("name=caf\xc3\xa9");  // a valid bare UTF-8 word stays a string
+  EXPECT_EQ(c.get("name", ""), "caf\xc3\xa9");
+  EXPECT_NO_THROW(c.used().dump());
+}
+
+// toml++ 3.3.0 reaches __builtin_unreachable on non-ASCII text outside strings and comments
+// (upstream #190, #295): such a document is refused before parsing; strings and comments keep it.
+TEST(Config, NonAsciiOutsideStringsIsASyntaxErrorNotUndefinedBehaviour) {
+  Config ok = Config::load(write_temp("sa_cfg7.toml", "# caf\xc3\xa9\na = \"caf\xc3\xa9\" # \xc2\xb0\nb = '''\xc3\xa9'''\n"));
+  EXPECT_EQ(ok.get("a", ""), "caf\xc3\xa9");
+  EXPECT_EQ(ok.get("b", ""), "\xc3\xa9");
+  const std::string deg = write_temp("sa_cfg8.toml", "a = 1\npsi = 0.25 \xc2\xb0\n");
+  EXPECT_NE(error_of([&] { Config::load(deg); })
+                .find(deg + ":2: TOML syntax error: a non-ASCII character outside a string or comment"),
+            std::string::npos);
+  const std::string cont = write_temp("sa_cfg9.toml", "s = \"\"\"\\\n\xc2\xa7\"\"\"\n");  // line-ending backslash
+  EXPECT_NE(error_of([&] { Config::load(cont); }).find(cont + ":2: TOML syntax error"), std::string::npos);
+  Config c;
+  c.set("name=\xc2\xb0""C");  // not TOML: a bare word, as any other
+  EXPECT_EQ(c.get("name", ""), "\xc2\xb0""C");
+}
+
 TEST(Config, SyntaxErrorNamesLine) {
   const std::string path = write_temp("sa_cfg5.toml", "a = 1\nb = = 2\n");
   EXPECT_NE(error_of([&] { Config::load(path); }).find(path + ":2: TOML syntax error"), std::string::npos);

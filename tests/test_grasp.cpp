@@ -6,7 +6,13 @@
 #include <fstream>
 #include <string>
 
+#include <fcntl.h>
+#include <linux/joystick.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "grasp/grasp_run.hpp"
 #include "util/error.hpp"
@@ -15,6 +21,12 @@ namespace sa {
 namespace {
 
 const std::string kData = std::string(SABENCH_TEST_DATA_DIR);
+
+std::string write_tmp(const std::string& name, const std::string& text) {
+  const std::string p = (std::filesystem::temp_directory_path() / ("sabench_grasp_" + name)).string();
+  std::ofstream(p) << text;
+  return p;
+}
 
 Config short_config(const std::string& mode, int objects, double time_limit) {
   Config c;
@@ -51,6 +63,61 @@ TEST_P(GraspModes, ScriptedTrialPlacesTwoObjects) {
     EXPECT_GT(p.z(), s.bin_lo.z() - 0.01) << s.objects[k].name;
     EXPECT_LT(p.z(), s.bin_hi.z()) << s.objects[k].name;
   }
+}
+
+// The whole experiment as the command line runs it: one trial of one object, its outputs and
+// the metrics computed from it.
+TEST_P(GraspModes, ExperimentWritesTrialOutputsAndMetrics) {
+  const std::string dir = (std::filesystem::temp_directory_path() / (std::string("sabench_grasp_exp_") + GetParam())).string();
+  std::filesystem::remove_all(dir);
+  Config c = short_config(GetParam(), 1, 20);
+  const GraspOptions o = grasp_options_from_config(c);
+  grasp_experiment(o, c, 1, 1, dir);
+  std::ifstream in(dir + "/metrics.json");
+  ASSERT_TRUE(in) << dir;
+  const nlohmann::json m = nlohmann::json::parse(in);
+  EXPECT_EQ(m["mode"], GetParam());
+  EXPECT_EQ(m["trials"], 1);
+  EXPECT_EQ(m["completed"], 1);
+  EXPECT_EQ(m["objects_placed"]["mean"], 1.0);
+  const nlohmann::json& t = m["per_trial"][0];
+  EXPECT_EQ(t["stop_reason"], "completed");
+  EXPECT_GT(t["completion_time_s"].get<double>(), 2.0);
+  EXPECT_LT(t["completion_time_s"].get<double>(), 20.0);
+  EXPECT_EQ(m["completion_time_s"]["mean"], t["completion_time_s"]);
+  EXPECT_EQ(m["completion_time_s"]["std"], 0.0);
+  EXPECT_EQ(t["collisions"].get<int>(), t["collisions_objects"].get<int>() + t["collisions_table"].get<int>() +
+                                            t["collisions_obstacles"].get<int>());
+  EXPECT_GE(t["grasp_attempts"].get<int>(), 1);
+  EXPECT_EQ(t["solver"]["bad_input_cycles"], 0);
+  EXPECT_GT(t["solver"]["iterations_mean"].get<double>(), 0.0);
+  // The per-cycle CSV has one row per cycle, the command log one row per cycle and replays.
+  std::ifstream csv(dir + "/trial_1.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header, cycle_csv_header());
+  int n = 0;
+  while (std::getline(csv, line)) ++n;
+  EXPECT_EQ(n, t["solver"]["cycles"].get<int>());
+  EXPECT_EQ(static_cast<int>(command_log_load(dir + "/commands_1.csv").size()), n);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/config.json"));
+  std::filesystem::remove_all(dir);
+}
+
+// Same seed, same trial: the per-cycle CSV without its timing columns is identical.
+TEST_P(GraspModes, SameSeedSameTrajectory) {
+  std::string csv[2];
+  for (std::string& out : csv) {
+    Config c = short_config(GetParam(), 1, 6);
+    const GraspOptions o = grasp_options_from_config(c);
+    GraspEnv env(o, c);
+    auto src = command_source_make(env, 7);
+    GraspTrial trial(env, *src, 1, 7);
+    trial.run();
+    out = cycle_csv(trial.rows(), false);
+  }
+  EXPECT_GT(std::count(csv[0].begin(), csv[0].end(), '\n'), 250);
+  EXPECT_EQ(csv[0], csv[1]);
 }
 
 INSTANTIATE_TEST_SUITE_P(Grasp, GraspModes, ::testing::Values("direct", "modulation"));
@@ -134,24 +201,46 @@ TEST(Grasp, ReplayingACommandLogTwiceIsIdentical) {
   EXPECT_EQ(csv[0], csv[1]);
 }
 
-TEST(Grasp, SameSeedSameTrajectory) {
-  std::string csv[2];
-  for (std::string& out : csv) {
-    Config c = short_config("direct", 1, 5);
+// A simulated trial's recorded commands, replayed, drive the arm along the same trajectory, and
+// the replay hands the trial exactly the logged commands.
+TEST(Grasp, ReplayOfARecordedTrialReproducesItsCommandsAndTrajectory) {
+  const auto run = [](CommandSource* given, std::vector<LogRow>* log, std::vector<CycleRow>* rows) {
+    Config c = short_config("modulation", 1, 5);
     const GraspOptions o = grasp_options_from_config(c);
     GraspEnv env(o, c);
-    auto src = command_source_make(env, 7);
-    GraspTrial trial(env, *src, 1, 7);
+    std::unique_ptr<CommandSource> own;
+    if (!given) own = command_source_make(env, 5);
+    GraspTrial trial(env, given ? *given : *own, 1, 5);
     trial.run();
-    out = cycle_csv(trial.rows(), false);
+    if (log) *log = trial.commands();
+    *rows = trial.rows();
+  };
+  std::vector<LogRow> log;
+  std::vector<CycleRow> sim, rep;
+  run(nullptr, &log, &sim);
+  const std::string p = write_tmp("recorded.csv", command_log_format(log));
+  LogReplay replay(command_log_load(p), 0.02);
+  std::filesystem::remove(p);
+  std::vector<LogRow> replayed;
+  {
+    Config c = short_config("modulation", 1, 5);
+    const GraspOptions o = grasp_options_from_config(c);
+    GraspEnv env(o, c);
+    GraspTrial trial(env, replay, 1, 5);
+    trial.run();
+    replayed = trial.commands();
+    rep = trial.rows();
   }
-  EXPECT_EQ(csv[0], csv[1]);
-}
-
-std::string write_tmp(const std::string& name, const std::string& text) {
-  const std::string p = (std::filesystem::temp_directory_path() / ("sabench_grasp_" + name)).string();
-  std::ofstream(p) << text;
-  return p;
+  ASSERT_EQ(replayed.size(), log.size());
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    ASSERT_EQ(replayed[i].v, log[i].v) << "cycle " << i;
+    ASSERT_EQ(replayed[i].grip, log[i].grip) << "cycle " << i;
+  }
+  ASSERT_EQ(rep.size(), sim.size());
+  for (std::size_t i = 0; i < sim.size(); ++i) {
+    ASSERT_EQ(rep[i].tcp, sim[i].tcp) << "cycle " << i;
+    ASSERT_EQ(rep[i].u, sim[i].u) << "cycle " << i;
+  }
 }
 
 void expect_log_error(const std::string& name, const std::string& text, const std::string& what) {
@@ -208,6 +297,97 @@ TEST(Gamepad, DeadZoneAndSaturation) {
   EXPECT_NEAR(pad.velocity(Vec3(0, -3, 0)).y(), -0.25, 1e-12);
 }
 
+// The kernel's joystick API through a FIFO: js_event structs as a gamepad sends them, including
+// the initial-state events the kernel sends on open.
+TEST(Joystick, ReadsKernelEventsFromTheDevice) {
+  const std::string path = (std::filesystem::temp_directory_path() / "sabench_grasp_js0").string();
+  std::filesystem::remove(path);
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  JoystickOptions o;
+  o.device = path;
+  JoystickSource js(o);  // opens non-blocking, no writer yet
+  const int w = ::open(path.c_str(), O_WRONLY | O_NONBLOCK);
+  ASSERT_GE(w, 0);
+  const auto send = [&](std::uint8_t type, std::uint8_t number, std::int16_t value) {
+    js_event e{};
+    e.time = 1000;
+    e.type = type;
+    e.number = number;
+    e.value = value;
+    ASSERT_EQ(::write(w, &e, sizeof e), static_cast<ssize_t>(sizeof e));
+  };
+  OperatorView view;
+  GripCommand c;
+  send(JS_EVENT_BUTTON | JS_EVENT_INIT, 0, 1);  // initial state: not a press
+  send(JS_EVENT_AXIS | JS_EVENT_INIT, 1, 0);
+  ASSERT_TRUE(js.next(view, c));
+  EXPECT_EQ(c.v.norm(), 0.0);
+  EXPECT_FALSE(c.grip);
+  send(JS_EVENT_AXIS, 1, -32767);  // left stick fully up: +x (signs -1)
+  send(JS_EVENT_AXIS, 0, 16384);   // half right: -y, past the dead zone
+  send(JS_EVENT_AXIS, 4, 1000);    // inside the dead zone: nothing
+  send(JS_EVENT_BUTTON, 0, 1);     // A pressed: grip toggles closed
+  send(JS_EVENT_BUTTON, 0, 0);
+  ASSERT_TRUE(js.next(view, c));
+  EXPECT_NEAR(c.v.x(), o.pad.v_max, 1e-12);
+  EXPECT_NEAR(c.v.y(), -o.pad.velocity(Vec3(16384 / 32767.0, 0, 0)).x(), 1e-12);
+  EXPECT_LT(c.v.y(), 0.0);
+  EXPECT_EQ(c.v.z(), 0.0);
+  EXPECT_TRUE(c.grip);
+  ASSERT_TRUE(js.next(view, c));  // no new events: the stick holds its position
+  EXPECT_NEAR(c.v.x(), o.pad.v_max, 1e-12);
+  send(JS_EVENT_BUTTON, 7, 1);  // Start ends the run
+  EXPECT_FALSE(js.next(view, c));
+  ::close(w);
+  std::filesystem::remove(path);
+  o.device = path + "_missing";
+  EXPECT_THROW(JoystickSource{o}, InputError);
+}
+
+// An object on top of a pile in the bin is placed while its lower part is inside the walls.
+TEST(GraspScene, AnObjectOnAPileInTheBinIsPlaced) {
+  ModelPtr m = scene_load("grasp");
+  const GraspScene s = grasp_scene_make(m.get());
+  DataPtr d = data_make(m.get());
+  scene_reset(m.get(), d.get());
+  const int k = 0;  // a 5 cm cube
+  const Vec3 c = 0.5 * (s.bin_lo + s.bin_hi);
+  const auto at = [&](const Vec3& p) {
+    for (int i = 0; i < 3; ++i) d->qpos[s.objects[k].qpos_adr + i] = p[i];
+    mj_forward(m.get(), d.get());
+    return object_in_bin(s, d.get(), k, 0.05);
+  };
+  EXPECT_TRUE(at(Vec3(c.x(), c.y(), s.bin_lo.z() + 0.025)));   // on the floor
+  EXPECT_TRUE(at(Vec3(c.x(), c.y(), s.bin_hi.z() + 0.01)));    // on a pile, centre above the rim
+  EXPECT_FALSE(at(Vec3(c.x(), c.y(), s.bin_hi.z() + 0.03)));   // higher than on the rim
+  EXPECT_FALSE(at(Vec3(s.bin_hi.x() + 0.02, c.y(), s.bin_lo.z() + 0.025)));  // outside the walls
+}
+
+// The grasp yaw is the least rotation from the gripper's yaw, within 3/4 pi of home.
+TEST(GraspScene, GraspYawIsTheLeastRotationNearHome) {
+  ModelPtr m = scene_load("grasp");
+  const GraspScene s = grasp_scene_make(m.get());
+  const auto wrap = [](double a) { return std::remainder(a, 2 * M_PI); };
+  for (const GraspObject& o : s.objects) {
+    if (o.cylinder) continue;
+    const double period = std::abs(o.half.x() - o.half.y()) < 1e-6 ? M_PI / 2 : M_PI;
+    for (double yaw_obj = -3; yaw_obj < 3; yaw_obj += 0.37)
+      for (double now = -3.1; now < 3.1; now += 0.29) {
+        const Mat3 Ro = Eigen::AngleAxisd(yaw_obj, Vec3::UnitZ()).toRotationMatrix();
+        const double y = gripper_yaw(grasp_rotation(o, Ro, now, M_PI));
+        EXPECT_LE(std::abs(wrap(y - M_PI)), 0.75 * M_PI + 1e-9) << o.name;
+        // Never more than a period from where the gripper is, and half a period when the window allows.
+        EXPECT_LE(std::abs(wrap(y - now)), period + 1e-9) << o.name;
+        if (std::abs(wrap(now - M_PI)) < 0.75 * M_PI - period / 2) {
+          EXPECT_LE(std::abs(wrap(y - now)), period / 2 + 1e-9);
+        }
+      }
+  }
+  const Mat3 R0 = gripper_down(0.2), R1 = gripper_down(1.4);
+  EXPECT_NEAR(Eigen::AngleAxisd(rotation_step(R0, R1, 0.03) * R0.transpose()).angle(), 0.03, 1e-12);
+  EXPECT_TRUE(rotation_step(R0, R1, 2.0).isApprox(R1));
+}
+
 TEST(GraspScene, GraspOrientationPointsDownAcrossTheNarrowSide) {
   ModelPtr m = scene_load("grasp");
   const GraspScene s = grasp_scene_make(m.get());
@@ -216,7 +396,7 @@ TEST(GraspScene, GraspOrientationPointsDownAcrossTheNarrowSide) {
   for (std::size_t k = 0; k < s.objects.size(); ++k) {
     const GraspObject& o = s.objects[k];
     const Mat3 Ro = object_rot(s, d.get(), static_cast<int>(k));
-    const Mat3 R = grasp_rotation(o, Ro, 0.3);
+    const Mat3 R = grasp_rotation(o, Ro, 0.3, 0.0);
     EXPECT_NEAR(R.col(2).z(), -1.0, 1e-12) << o.name;
     if (!o.cylinder) {
       const Vec3 narrow = Ro.col(o.half.y() < o.half.x() - 1e-6 ? 1 : 0);

@@ -39,11 +39,22 @@ Solved solve(Solver& solver, Problem& p, const Vec7& x0) {
 
 // Both backends from the same warm start; checks feasibility of each and agreement of the two.
 // Tolerances from measurements on these problems (printed below): |x_slsqp - x_ipopt| was at most
-// 2e-6 rad and the relative cost difference at most 2e-9 with Ipopt's tol 1e-6 and SLSQP's
-// ftol_rel 1e-10; the bounds below leave a factor of about 10 over that.
+// 2e-6 rad with Ipopt's tol 1e-6 and SLSQP's ftol_rel 1e-10; the bound below leaves a factor of
+// about 10 over that.
+// The cost: where no constraint is active the cost is flat at the optimum and the two agreed to
+// 2e-9 relative. Where one is active it is not: the cost changes at first order along the
+// constraint normal, and the backends stop at slightly different distances from the constraint
+// (Ipopt relaxes constraint bounds by its bound_relax_factor 1e-8 and returned a point 9.9e-9 m^2
+// outside an avoid constraint; SLSQP's was exact). On the constraint reference cycle a
+// tight-tolerance Ipopt (tol 1e-12, bound_relax_factor 0) lands within 1e-14 rad of SLSQP's point
+// and 1e-7 rad from default Ipopt's, with a cost difference of 8e-6 relative: first order, the
+// gradient times the distance. So the cost is checked against that first-order bound, twice the
+// gradient's norm times |dx|, plus the flat part.
 void expect_same_optimum(Problem& p, const Vec7& x0, const char* what) {
-  auto ipopt = make("ipopt");
-  auto slsqp = make("slsqp");
+  // About the optimum, not the real-time budget: under the shared machine's load the grasp problem's
+  // 16 Ipopt iterations from a cold start came close to the 20 ms of thread CPU.
+  auto ipopt = make("ipopt", {"solver.time_limit=10"});
+  auto slsqp = make("slsqp", {"solver.time_limit=10"});
   const Solved a = solve(*ipopt, p, x0);
   const Solved b = solve(*slsqp, p, x0);
   ASSERT_TRUE(a.s.ok) << a.s.status;
@@ -60,7 +71,9 @@ void expect_same_optimum(Problem& p, const Vec7& x0, const char* what) {
   ::testing::Test::RecordProperty("ipopt_iterations", a.s.iterations);
   ::testing::Test::RecordProperty("slsqp_evaluations", b.s.iterations);
   EXPECT_LT(dx, 2e-5);
-  EXPECT_LT(dcost, 2e-8);
+  p.eval(b.x);
+  const double first_order = 2 * p.gradient().norm() * (b.x - a.x).norm();
+  EXPECT_LT(std::abs(b.s.cost - a.s.cost), first_order + 2e-8 * std::max(std::abs(a.s.cost), 1e-12)) << "rel. " << dcost;
 }
 
 class SameOptimum : public ::testing::TestWithParam<Mode> {};

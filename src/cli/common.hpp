@@ -26,5 +26,8 @@ Config load_config(const RunOptions& o);
 void add_render_command(CLI::App& app);
 void add_grasp_command(CLI::App& app);
 void add_spray_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
+void add_reproduce_command(CLI::App& app);
 
 }  // namespace sa

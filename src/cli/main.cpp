@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   sa::add_render_command(app);
   sa::add_grasp_command(app);
   sa::add_spray_command(app);
+  sa::add_sweep_command(app);
+  sa::add_merge_command(app);
+  sa::add_reproduce_command(app);
 
   try {
     app.parse(argc, argv);

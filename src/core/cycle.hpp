@@ -19,13 +19,22 @@ struct CycleReport {
   bool bad_input = false;  // the operator input was rejected (NaN or infinite): not solved
 };
 
+// Sees every command cycle_run sends, with the x_t and dt it was bounded by: the safety property
+// tests check real runs of every experiment through it. Per thread, so runs on other threads are
+// unaffected; unset (the default) it costs one branch a cycle.
+struct CommandObserver {
+  virtual ~CommandObserver() = default;
+  virtual void sent(const Vec7& x_t, double dt, const Command& cmd, const CycleReport& r) = 0;
+};
+inline thread_local CommandObserver* command_observer = nullptr;
+
 // setup() runs the setup phase and returns false to reject the cycle's operator input.
 template <class Setup>
 Command cycle_run(Problem& p, Solver& solver, const Vec7& x_t, double dt, Setup&& setup, CycleReport& r) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
+  p.set_bounds(x_t, dt);  // first: the setup may read them (constraint screening)
   const bool input_ok = setup();
-  p.set_bounds(x_t, dt);
   const auto t1 = Clock::now();
   r.setup_s = std::chrono::duration<double>(t1 - t0).count();
   r.bad_input = !input_ok;
@@ -41,6 +50,7 @@ Command cycle_run(Problem& p, Solver& solver, const Vec7& x_t, double dt, Setup&
   r.solve_s = std::chrono::duration<double>(Clock::now() - t1).count();
   r.held = cmd.held;
   r.clamped = cmd.clamped;
+  if (command_observer) command_observer->sent(x_t, dt, cmd, r);
   return cmd;
 }
 

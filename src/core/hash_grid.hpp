@@ -33,12 +33,29 @@ class HashGrid {
             for (int i : it->second) f(i);
   }
 
+  // Calls f(centre, half_diagonal, indices) once per occupied cell: the number of calls depends on
+  // the space the points cover, not on how many there are (screening walks the cells, not points).
+  template <class F>
+  void for_each_cell(F&& f) const {
+    const double half_diagonal = 0.5 * std::sqrt(3.0) * cell_;
+    for (const auto& [k, indices] : cells_) {
+      const Vec3 centre(cell_ * (static_cast<double>(decode(k)) + 0.5), cell_ * (static_cast<double>(decode(k >> 21)) + 0.5),
+                        cell_ * (static_cast<double>(decode(k >> 42)) + 0.5));
+      f(centre, half_diagonal, std::span<const int>(indices));
+    }
+  }
+
  private:
   int64_t coord(double v) const { return static_cast<int64_t>(std::floor(v / cell_)); }
   static uint64_t key(int64_t x, int64_t y, int64_t z) {
     // 21 bits per axis: +-1e6 cells, i.e. +-50 km at 5 cm cells.
     const auto u = [](int64_t v) { return static_cast<uint64_t>(v) & 0x1FFFFF; };
     return u(x) | (u(y) << 21) | (u(z) << 42);
+  }
+  // The signed cell coordinate in the low 21 bits of k (the inverse of key's packing).
+  static int64_t decode(uint64_t k) {
+    const auto v = static_cast<int64_t>(k & 0x1FFFFF);
+    return v >= (int64_t{1} << 20) ? v - (int64_t{1} << 21) : v;
   }
 
   double cell_;

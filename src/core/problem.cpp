@@ -45,7 +45,9 @@ void Problem::eval(const Vec7& x) {
     term->eval(frame_, phi, J);
     cost_ += rho * phi.squaredNorm();
     grad_.noalias() += 2 * rho * J.transpose() * phi;
-    hess_.noalias() += 2 * rho * J.transpose() * J;
+    // Coefficient-wise: Eigen's blocked GEMM (packing, kernels) for a 7x7 result from at most 21
+    // rows was 12% of an SLSQP cycle (callgrind).
+    hess_.noalias() += (2 * rho) * J.transpose().lazyProduct(J);
   }
   int row = 0;
   for (const Term* term : constraints_) {

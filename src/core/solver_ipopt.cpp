@@ -186,6 +186,15 @@ class IpoptSolver final : public Solver {
     o.SetNumericValue("warm_start_mult_bound_push", 1e-6);
     o.SetNumericValue("bound_push", 1e-6);
     o.SetNumericValue("bound_frac", 1e-6);
+    // MUMPS settings, from callgrind instruction counts of a spraying cycle (bench/cycle_loop.hpp;
+    // the same iterations and solutions with and without):
+    //  - no forced iterative refinement: Ipopt still refines when the residual test asks for it;
+    //    each refinement is one more MUMPS call, whose fixed cost (Fortran string handling in its
+    //    driver) dominates these tiny systems: -25% in the modulation cycle, -22% constraint@469.
+    //  - AMD ordering (mumps_pivot_order 0) instead of MUMPS' automatic choice, whose analysis
+    //    costs more than the factorisation it orders here: a further -29% at 469 constraints.
+    o.SetIntegerValue("min_refinement_steps", 0);
+    o.SetIntegerValue("mumps_pivot_order", 0);
     for (const auto& [name, value] : c.section("ipopt")) set_option(c, name, value);
     if (app_->Initialize() != Ipopt::Solve_Succeeded)
       throw InputError("Ipopt failed to initialise with the given ipopt.* options");

@@ -1,6 +1,15 @@
 // NLopt LD_SLSQP backend (Debian's NLopt 2.7.1): a dense SQP method with a BFGS Hessian, like the
 // SNOPT the paper used. Primal warm start only (NLopt has no dual or Hessian warm start).
 //
+// Scaling: SLSQP starts every solve from the identity as its Hessian estimate, while the spray
+// costs have Gauss-Newton curvatures from about 1 to 1e5 per joint: its first QP steps are then far
+// off and, with an active avoid constraint, it crawls (74 evaluations and a roundoff-limited stop
+// on the 5-point reference cycle, tests/test_solvers.cpp). So it solves in y = s .* x with s_i the
+// power of two nearest sqrt(H_ii), H the problem's Gauss-Newton Hessian at the warm start: its
+// identity start is then diag(H) in x, the curvature information Ipopt gets from the same problem.
+// Powers of two are exact in floating point, so x = y ./ s reproduces the iterates bit for bit
+// and the problem, its derivatives and the warm start stay the same.
+//
 // Mapping of the shared limits and options:
 //  - solver.max_iter -> maxeval. SLSQP counts objective evaluations (one per SQP iteration plus
 //    any line-search backtracks), so this caps the SQP iterations at max_iter too; the reported
@@ -71,18 +80,27 @@ class SlsqpSolver final : public Solver {
     p.prepare();
     p_ = &p;
     set_constraints(p.n_constraints());
-    nlopt_set_lower_bounds(opt_, p.lo().data());
-    nlopt_set_upper_bounds(opt_, p.hi().data());
-    Vec7 xs = x.cwiseMax(p.lo()).cwiseMin(p.hi());
+    const Vec7 x0 = x.cwiseMax(p.lo()).cwiseMin(p.hi());
+    p.eval(x0);  // the first evaluation SLSQP asks for: cached, so free
+    for (int i = 0; i < kArmDof; ++i) {
+      const double h = p.hessian()(i, i);
+      scale_[i] = h > 0 && std::isfinite(h) ? std::exp2(std::round(0.5 * std::log2(h))) : 1.0;
+    }
+    const Vec7 lo = p.lo().cwiseProduct(scale_), hi = p.hi().cwiseProduct(scale_);
+    nlopt_set_lower_bounds(opt_, lo.data());
+    nlopt_set_upper_bounds(opt_, hi.data());
+    const Vec7 xtol_abs = xtol_abs_ * scale_;  // slsqp.xtol_abs is in rad, the steps are in y
+    nlopt_set_xtol_abs(opt_, xtol_abs.data());
+    Vec7 ys = x0.cwiseProduct(scale_);
     timed_out_ = false;
     wall_start_ = std::chrono::steady_clock::now();
     cpu_start_ = thread_cpu_seconds();
     double f = 0;
-    const nlopt_result r = nlopt_optimize(opt_, xs.data(), &f);
+    const nlopt_result r = nlopt_optimize(opt_, ys.data(), &f);
 
     SolveStats s;
     s.iterations = nlopt_get_numevals(opt_);
-    x = xs;  // NLopt returns its best point (the start point if it never got a finite one)
+    x = ys.cwiseQuotient(scale_);  // NLopt's best point (the start point if it never got a finite one)
     p.eval(x);
     s.cost = p.cost();
     s.violation = p.violation();
@@ -122,21 +140,24 @@ class SlsqpSolver final : public Solver {
 
   // SLSQP evaluates the objective first at every iterate, then the constraints at the same x:
   // Problem::eval does the work once, the constraint callback reads its cache.
-  static double objective(unsigned, const double* xs, double* grad, void* data) {
+  // In y = s .* x (see the top): d/dy = (d/dx) ./ s.
+  static double objective(unsigned, const double* ys, double* grad, void* data) {
     auto& self = *static_cast<SlsqpSolver*>(data);
     Problem& p = *self.p_;
-    p.eval(Eigen::Map<const Vec7>(xs));
-    if (grad) Eigen::Map<Vec7>{grad} = p.gradient();
+    p.eval(Eigen::Map<const Vec7>(ys).cwiseQuotient(self.scale_));
+    if (grad) Eigen::Map<Vec7>{grad} = p.gradient().cwiseQuotient(self.scale_);
     self.check_deadline();
     return p.cost();
   }
 
-  static void constraints(unsigned m, double* result, unsigned, const double* xs, double* grad, void* data) {
-    Problem& p = *static_cast<SlsqpSolver*>(data)->p_;
-    p.eval(Eigen::Map<const Vec7>(xs));
+  static void constraints(unsigned m, double* result, unsigned, const double* ys, double* grad, void* data) {
+    auto& self = *static_cast<SlsqpSolver*>(data);
+    Problem& p = *self.p_;
+    p.eval(Eigen::Map<const Vec7>(ys).cwiseQuotient(self.scale_));
     const auto rows = static_cast<Eigen::Index>(m);
     Eigen::Map<VecX>{result, rows} = p.g();
-    if (grad) Eigen::Map<TermJac>{grad, rows, kArmDof} = p.g_jac();  // row-major m x 7, as NLopt wants
+    if (grad)  // row-major m x 7, as NLopt wants
+      Eigen::Map<TermJac>{grad, rows, kArmDof} = p.g_jac() * self.scale_.cwiseInverse().asDiagonal();
   }
 
   // Thread CPU time never exceeds the wall time elapsed, so the thread-CPU clock (a syscall,
@@ -154,6 +175,7 @@ class SlsqpSolver final : public Solver {
   int m_ = 0;                // rows of the constraint currently added to opt_
   std::vector<double> tol_;  // per-row feasibility tolerances, capacity >= m_
   Problem* p_ = nullptr;
+  Vec7 scale_ = Vec7::Ones();  // s: y = s .* x, powers of two
   std::chrono::steady_clock::time_point wall_start_;
   double cpu_start_ = 0;
   bool timed_out_ = false;

@@ -67,7 +67,6 @@ CollisionMap::CollisionMap(const GraspScene& s, const CollisionMapOptions& o) : 
       local_.push_back(p);
       geom_.push_back(g);
       owner_.push_back(owner);
-      table_.push_back(g == s.table_geom);
     }
   };
   add(s.table_geom, -1, true);
@@ -90,14 +89,18 @@ void CollisionMap::update(const mjData* d) {
 }
 
 Vec3 CollisionMap::patch_centre(int excluded) const {
-  // Only an object near the table needs the table under it cleared.
+  // Only an object resting low (on the table, or on the floor or a pile in the bin) needs what
+  // it rests on cleared; one carried high must not clear what it is carried over.
   if (excluded < 0 || obj_pos_[excluded].z() > s_.table_z + 0.1) return Vec3::Constant(1e9);
   return obj_pos_[excluded];
 }
 
 bool CollisionMap::is_excluded(int i, int excluded, const Vec3& patch) const {
   if (excluded >= 0 && owner_[i] == excluded) return true;
-  return table_[i] && (world_[i] - patch).head<2>().squaredNorm() < o_.patch_radius * o_.patch_radius;
+  // The support column: whatever lies under the object within patch_radius (table top, bin
+  // floor, the objects it is piled on) is where the fingers must go to close around it.
+  const Vec3& p = world_[i];
+  return p.z() < patch.z() && (p - patch).head<2>().squaredNorm() < o_.patch_radius * o_.patch_radius;
 }
 
 bool CollisionMap::fill(History& h, int excluded) {

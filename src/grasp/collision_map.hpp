@@ -4,9 +4,10 @@
 // placed in the world from the current geom poses, so objects that move carry their points along.
 //
 // Two uses:
-//   - e_{0:t} of eq. (5) in modulation mode: every point is a repeller (beta < 0). The held or
-//     predicted object is left out (it is what the gripper must reach), and so is the patch of
-//     table under it while it is on the table (the gripper must come down to it).
+//   - e_{0:t} of eq. (5) in modulation mode: every point is a repeller (beta < 0), except what the
+//     operator is going for: the held or predicted object, and, while it rests low, its support
+//     column (every point below its centre within patch_radius in x-y: the table top, the bin
+//     floor, the objects it is piled on), which the fingers must come down to.
 //   - the simulated operator's view of how close the gripper is to something (clearance).
 // The History is rebuilt only when the excluded object changes or a mapped object moved, so a
 // static scene costs nothing per cycle.
@@ -23,7 +24,7 @@ namespace sa {
 struct CollisionMapOptions {
   double spacing = 0.015;     // m between samples on a face
   bool bin = true;            // map the bin's walls and floor too
-  double patch_radius = 0.07; // m: table points this close (in x-y) to the excluded object are left out
+  double patch_radius = 0.07; // m: points below the excluded object this close to it in x-y are left out
   double moved = 0.002;       // m an object must move before the map is rebuilt
 };
 
@@ -34,8 +35,8 @@ class CollisionMap {
   // Places every point in the world from d's geom poses. Call once per cycle.
   void update(const mjData* d);
 
-  // Makes h hold every point except those of object `excluded` (-1: none) and of the table patch
-  // under it. Rebuilds h only when something changed; returns true when it did.
+  // Makes h hold every point except those of object `excluded` (-1: none) and of its support
+  // column. Rebuilds h only when something changed; returns true when it did.
   bool fill(History& h, int excluded);
 
   // Smallest distance from p to a point that is not excluded (as in fill), or `far` if none is
@@ -55,7 +56,6 @@ class CollisionMap {
   std::vector<Vec3> local_;   // in the geom frame
   std::vector<int> geom_;     // geom per point
   std::vector<int> owner_;    // object index or -1
-  std::vector<char> table_;   // point on the table top
   std::vector<Vec3> world_;   // placed by update()
   std::vector<Vec3> obj_pos_;       // current object positions
   std::vector<Vec3> built_obj_pos_; // object positions when h was last filled

@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -77,13 +78,15 @@ std::vector<LogRow> command_log_load(const std::string& path) {
     double val[4];
     static const char* const names[4] = {"t", "vx", "vy", "vz"};
     for (int i = 0; i < 4; ++i) {
-      std::size_t used = 0;
-      try {
-        val[i] = std::stod(f[i], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != f[i].size()) fail(std::string(names[i]) + " '" + f[i] + "': expected a number");
+      // strtod, not stod: stod rejects a subnormal (ERANGE on underflow), which the writer's 17
+      // digits can produce, and calls 1e999 "not a number". Hex floats are strtod's, not a log's.
+      errno = 0;
+      char* end = nullptr;
+      val[i] = std::strtod(f[i].c_str(), &end);
+      if (f[i].empty() || end != f[i].c_str() + f[i].size() || f[i].find_first_of("xX") != std::string::npos)
+        fail(std::string(names[i]) + " '" + f[i] + "': expected a number");
+      if (errno == ERANGE && std::abs(val[i]) > 1)
+        fail(std::string(names[i]) + " '" + f[i] + "': out of range: expected a finite number");
       if (!std::isfinite(val[i])) fail(std::string(names[i]) + " '" + f[i] + "': expected a finite number");
     }
     if (f[4] != "0" && f[4] != "1") fail("grip '" + f[4] + "': expected 0 (open) or 1 (closed)");

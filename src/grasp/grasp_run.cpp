@@ -57,6 +57,7 @@ GraspOptions grasp_options_from_config(Config& c) {
   o.dt = c.get("grasp.dt", o.dt, Range{0.002, 0.2});
   o.gain = c.get("grasp.gain", o.gain, kPositive);
   o.u_max = c.get("grasp.u_max", o.u_max, kPositive);
+  o.omega_max = c.get("grasp.omega_max", o.omega_max, kPositive);
   o.source = c.get("grasp.source", o.source, {"simulated", "replay", "joystick"});
   o.log = c.get("grasp.log", "");
   if (o.source == "replay" && o.log.empty())
@@ -73,6 +74,7 @@ GraspOptions grasp_options_from_config(Config& c) {
   o.grasp_radius = c.get("grasp.grasp_radius", o.grasp_radius, kPositive);
   o.v_rest = c.get("grasp.v_rest", o.v_rest, kPositive);
   o.probe_far = c.get("grasp.probe_far", o.probe_far, kPositive);
+  o.cycles_csv = c.get("grasp.cycles_csv", o.cycles_csv, {"all", "first", "none"});
   o.render = c.get("grasp.render", o.render);
   o.render_width = c.get("grasp.render_width", o.render_width, Range{16, 1920});
   o.render_height = c.get("grasp.render_height", o.render_height, Range{16, 1080});
@@ -95,7 +97,7 @@ GraspOptions grasp_options_from_config(Config& c) {
 
 std::string cycle_csv_header() {
   return "t,phase,target,predicted,held_obj,placed,tcp_x,tcp_y,tcp_z,v_x,v_y,v_z,grip,h_x,h_y,h_z,u_x,u_y,u_z,"
-         "gA_x,gA_y,gA_z,yaw_goal,clearance,n_points,contacts,iterations,status,held,cost,setup_s,solve_s";
+         "gA_x,gA_y,gA_z,obj_x,obj_y,obj_z,obj_speed,yaw_goal,clearance,n_points,contacts,iterations,status,held,cost,setup_s,solve_s";
 }
 
 std::string cycle_csv(const std::vector<CycleRow>& rows, bool timing) {
@@ -108,8 +110,8 @@ std::string cycle_csv(const std::vector<CycleRow>& rows, bool timing) {
     os << r.t << ',' << r.phase << ',' << r.target << ',' << r.predicted << ',' << r.held_obj << ',' << r.placed;
     for (const Vec3* v : {&r.tcp, &r.v}) os << ',' << (*v).x() << ',' << (*v).y() << ',' << (*v).z();
     os << ',' << (r.grip ? 1 : 0);
-    for (const Vec3* v : {&r.h, &r.u, &r.g_A}) os << ',' << (*v).x() << ',' << (*v).y() << ',' << (*v).z();
-    os << ',' << r.yaw_goal << ',' << r.clearance << ',' << r.n_points << ',' << r.contacts << ',' << r.iterations
+    for (const Vec3* v : {&r.h, &r.u, &r.g_A, &r.target_pos}) os << ',' << (*v).x() << ',' << (*v).y() << ',' << (*v).z();
+    os << ',' << r.target_speed << ',' << r.yaw_goal << ',' << r.clearance << ',' << r.n_points << ',' << r.contacts << ',' << r.iterations
        << ',' << r.status << ',' << (r.held ? 1 : 0) << ',' << r.cost;
     if (timing) os << ',' << r.setup_s << ',' << r.solve_s;
     os << '\n';
@@ -164,13 +166,13 @@ int GraspTrial::predict() const {
   const Vec3 tcp = arm_site_pos(kin_, s_.tcp_site);
   int best = -1;
   double best_d = 1e9;
+  // The paper's rule: the closest object, among those still to be cleared. An object that did
+  // not come to rest in the bin is still to be cleared wherever it is (on the rim, on the
+  // floor of the bin but not counted): skipping it would make the operator's own target repel
+  // the gripper when the operator goes back for it.
   for (std::size_t k = 0; k < s_.objects.size(); ++k) {
     if (view_.placed[k]) continue;
-    const Vec3 p = view_.objects[k];
-    const bool over_bin = p.x() > s_.bin_lo.x() && p.x() < s_.bin_hi.x() && p.y() > s_.bin_lo.y() &&
-                          p.y() < s_.bin_hi.y() && p.z() < s_.bin_hi.z() + 0.05;
-    if (over_bin) continue;
-    const double dist = (p - tcp).norm();
+    const double dist = (view_.objects[k] - tcp).norm();
     if (dist < best_d) {
       best_d = dist;
       best = static_cast<int>(k);
@@ -258,6 +260,10 @@ bool GraspTrial::step() {
   row.grip = gc.grip;
   row.phase = src_.phase();
   row.target = target;
+  if (target >= 0) {
+    row.target_pos = view_.objects[target];
+    row.target_speed = object_speed(s_, d_.get(), target);
+  }
   row.clearance = clearance;
   const int predicted = o.mode == Mode::Modulation ? predict() : -1;
   row.predicted = predicted;
@@ -275,8 +281,12 @@ bool GraspTrial::step() {
       if (held_obj_ >= 0)
         R_goal = gripper_down(gripper_yaw(R_now));  // keep the grasp while carrying
       else if (predicted >= 0)
-        R_goal = grasp_rotation(s_.objects[predicted], object_rot(s_, d_.get(), predicted), yaw_ref_);
+        R_goal = grasp_rotation(s_.objects[predicted], object_rot(s_, d_.get(), predicted), gripper_yaw(R_now), yaw_ref_);
     }
+    // Rate-limited in both modes: the position goal is relative to where the effector is
+    // (phi_t + u_t), so a position error the solver accepts to meet a large orientation error
+    // is never corrected; a goal omega_max dt away is met by the wrist alone.
+    R_goal = rotation_step(R_now, R_goal, o.omega_max * dt);
     task.set_goal(phi + u, R_goal);
     task.problem.prepare();
     row.h = h;
@@ -313,7 +323,7 @@ bool GraspTrial::step() {
     if (!state_finite(m, d_.get()))
       unstable = "simulation unstable: non-finite state at t = " + std::to_string(d_->time) + " s";
     else if (const std::string w = scene_warning(d_.get()); !w.empty())
-      unstable = "simulation unstable: " + w;
+      unstable = "simulation unstable: " + w + " in the cycle at t = " + std::to_string(t) + " s";  // d_ was reset
   }
   const int was_held = held_obj_;
   held_obj_ = gc.grip ? held : -1;
@@ -454,8 +464,9 @@ void grasp_experiment(const GraspOptions& o, Config& c, int trials, std::uint64_
   if (o.render) renderer = std::make_unique<OffscreenRenderer>(env.model(), o.render_width, o.render_height);
 
   nlohmann::json per_trial = nlohmann::json::array();
-  std::vector<double> time, placed, coll, attempts, failures, iters, solve_s;
+  std::vector<double> time, placed, coll, coll_obj, coll_tab, coll_obs, attempts, failures, iters, solve_s;
   int completed = 0;
+  std::string unstable;  // the first trial's instability: the results are kept, the exit code says so
   for (int i = 0; i < trials; ++i) {
     const std::uint64_t s = seed + static_cast<std::uint64_t>(i);
     std::unique_ptr<CommandSource> src = command_source_make(env, s);
@@ -469,20 +480,26 @@ void grasp_experiment(const GraspOptions& o, Config& c, int trials, std::uint64_
     }
     if (renderer && i == 0) png_write(out.file("scene.png"), side_by_side(start, renderer->render(trial.data(), o.camera)));
     const TrialResult& r = trial.result();
-    write_text(out.file("trial_" + std::to_string(i + 1) + ".csv"), cycle_csv(trial.rows()));
+    if (o.cycles_csv == "all" || (o.cycles_csv == "first" && i == 0))
+      write_text(out.file("trial_" + std::to_string(i + 1) + ".csv"), cycle_csv(trial.rows()));
     write_text(out.file("commands_" + std::to_string(i + 1) + ".csv"), command_log_format(trial.commands()));
     per_trial.push_back(result_json(r));
     time.push_back(r.completion_time);
     placed.push_back(r.objects_placed);
     coll.push_back(r.collisions());
+    coll_obj.push_back(r.collisions_objects);
+    coll_tab.push_back(r.collisions_table);
+    coll_obs.push_back(r.collisions_obstacles);
     attempts.push_back(r.grasp_attempts);
     failures.push_back(r.grasp_failures);
     iters.push_back(r.iterations_mean);
     solve_s.push_back(r.solve_s_mean);
     completed += r.completed ? 1 : 0;
+    if (unstable.empty() && r.stop_reason.rfind("simulation unstable", 0) == 0) unstable = r.stop_reason;
     std::cout << "trial " << (i + 1) << "/" << trials << " (" << mode_name(o.mode) << "): " << r.stop_reason << ", "
               << r.objects_placed << "/" << r.objects_target << " placed, time " << r.completion_time << " s, collisions "
-              << r.collisions() << " (+" << r.collisions_obstacles << " obstacle), grasps " << r.grasp_attempts << " ("
+              << r.collisions() << " (" << r.collisions_objects << " objects, " << r.collisions_table << " table, "
+              << r.collisions_obstacles << " obstacles/bin), grasps " << r.grasp_attempts << " ("
               << r.grasp_failures << " failed)\n";
   }
   nlohmann::json metrics = {
@@ -495,6 +512,9 @@ void grasp_experiment(const GraspOptions& o, Config& c, int trials, std::uint64_
       {"completion_time_s", mean_std(time)},
       {"objects_placed", mean_std(placed)},
       {"collisions", mean_std(coll)},
+      {"collisions_objects", mean_std(coll_obj)},
+      {"collisions_table", mean_std(coll_tab)},
+      {"collisions_obstacles", mean_std(coll_obs)},
       {"grasp_attempts", mean_std(attempts)},
       {"grasp_failures", mean_std(failures)},
       {"solver_iterations", mean_std(iters)},
@@ -505,6 +525,7 @@ void grasp_experiment(const GraspOptions& o, Config& c, int trials, std::uint64_
   write_text(out.file("metrics.json"), metrics.dump(2) + "\n");
   write_text(out.file("config.json"), c.used().dump(2) + "\n");
   out.commit();
+  if (!unstable.empty()) throw RuntimeError("a trial stopped: " + unstable + " (results in " + dir + ")");
 }
 
 }  // namespace sa

@@ -8,7 +8,7 @@
 // first-order hold over the cycle's physics steps.
 //
 // Config keys (all optional): grasp.scene, .mode, .objects, .order, .time_limit, .dt, .gain,
-// .u_max, .source ("simulated"|"replay"|"joystick"), .log, .joystick.*, .grasp_radius, .v_rest,
+// .u_max, .omega_max, .cycles_csv, .source ("simulated"|"replay"|"joystick"), .log, .joystick.*, .grasp_radius, .v_rest,
 // .render, .render_width, .render_height, .camera, .probe_far; grasp.operator.* (operator_model.hpp);
 // grasp.map.* (spacing, bin, patch_radius, moved); modulation.* (core/modulation.hpp); task.*
 // (grasp_task.hpp); solver.*, ipopt.*.
@@ -34,12 +34,14 @@ struct GraspOptions {
   double dt = 0.02;         // s, control cycle (50 Hz)
   double gain = 1.0;        // h_t = phi + gain v dt
   double u_max = 0.02;      // m per cycle: |u_t| is clipped to this
+  double omega_max = 1.5;   // rad/s: the orientation goal moves at most this fast (joint 7: 3.2 rad/s)
   std::string source = "simulated";
   std::string log;          // command log for source = replay
   JoystickOptions joystick;
   double grasp_radius = 0.05;  // m: finger contacts with an object this close to the tcp are the grasp, not collisions
   double v_rest = 0.05;        // m/s: an object in the bin slower than this is placed
   double probe_far = 0.3;      // m: clearances beyond this are reported as this
+  std::string cycles_csv = "all";  // which trials write trial_<n>.csv: "all", "first" or "none" (each is ~14 kB/s of sim)
   bool render = true;
   int render_width = 640, render_height = 480;
   std::string camera = "overview";
@@ -66,13 +68,17 @@ struct TrialResult {
   int iterations_max = 0;
   double setup_s_mean = 0, setup_s_max = 0, solve_s_mean = 0, solve_s_max = 0;
   std::string stop_reason;       // "completed", "time_limit", "source_ended", "operator_done", or the instability
-  int collisions() const { return collisions_objects + collisions_table; }
+  // Every hit counts: objects (not the one grasped), the table, and the obstacles, the bin and
+  // other static geoms, which the paper's task ("without collisions") does not set apart.
+  int collisions() const { return collisions_objects + collisions_table + collisions_obstacles; }
 };
 
 // One row of the per-cycle CSV.
 struct CycleRow {
   double t = 0;
   Vec3 tcp, h, u, g_A, v;
+  Vec3 target_pos = Vec3::Zero();  // centre of the operator's target object (0 when none)
+  double target_speed = 0;         // its linear speed, m/s
   double yaw_goal = 0, clearance = 0;
   bool grip = false;
   int phase = -1, target = -1, predicted = -1, held_obj = -1, placed = 0, n_points = 0;
@@ -158,7 +164,7 @@ class GraspTrial {
 std::unique_ptr<CommandSource> command_source_make(const GraspEnv& env, std::uint64_t seed);
 
 // Runs `trials` trials and writes into dir: metrics.json (per-trial results, mean and std),
-// trial_<n>.csv (per cycle), commands_<n>.csv (the commands, replayable), scene.png (start and
+// trial_<n>.csv (per cycle, see grasp.cycles_csv), commands_<n>.csv (the commands, replayable), scene.png (start and
 // end of trial 1, side by side), config.json (effective configuration).
 void grasp_experiment(const GraspOptions& o, Config& c, int trials, std::uint64_t seed, const std::string& dir);
 

@@ -53,7 +53,7 @@ GraspScene grasp_scene_make(const mjModel* m) {
     }
     s.objects.push_back(o);
   }
-  if (s.objects.empty()) throw InputError("scene has no objects obj_<colour>_<n>");
+  if (s.objects.empty()) throw InputError(scene_name(m) + " has no objects obj_<colour>_<n>");
 
   s.table_geom = scene_id(m, mjOBJ_GEOM, "table_top");
   s.bin_body = scene_id(m, mjOBJ_BODY, "bin");
@@ -129,21 +129,47 @@ Mat3 gripper_down(double yaw) {
 
 double gripper_yaw(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
-Mat3 grasp_rotation(const GraspObject& o, const Mat3& R_obj, double yaw_ref) {
-  if (o.cylinder) return gripper_down(yaw_ref);
+Mat3 grasp_rotation(const GraspObject& o, const Mat3& R_obj, double yaw_now, double yaw_home) {
+  if (o.cylinder) return gripper_down(yaw_now);
   // Closing direction across the narrower side: along the object axis with the smaller half
   // extent. A square box is symmetric under quarter turns, a rectangle under half turns.
   const bool across_y = o.half.y() < o.half.x() - 1e-6;
   const Vec3 axis = R_obj.col(across_y ? 1 : 0);
   const double yaw0 = std::atan2(axis.y(), axis.x());
   const double period = std::abs(o.half.x() - o.half.y()) < 1e-6 ? M_PI / 2 : M_PI;
-  const double n = std::round((yaw_ref - yaw0) / period);
-  return gripper_down(yaw0 + n * period);
+  // The least rotation from where the gripper is now: measuring from a fixed reference instead
+  // can ask for a half turn when two symmetric grasps are equally far from it, and a half turn
+  // of the goal makes the solver swing the whole arm. Only yaws within 3/4 pi of home are
+  // candidates (a window wider than any period, so never empty), so that joint 7 cannot wind
+  // up towards its limit over a run.
+  const auto wrap = [](double a) { return std::remainder(a, 2 * M_PI); };
+  double best = yaw0, best_d = 1e9;
+  for (int n = -4; n <= 4; ++n) {
+    const double y = yaw0 + n * period;
+    if (std::abs(wrap(y - yaw_home)) > 0.75 * M_PI) continue;
+    const double dist = std::abs(wrap(y - yaw_now));
+    if (dist < best_d) {
+      best_d = dist;
+      best = y;
+    }
+  }
+  return gripper_down(best);
+}
+
+Mat3 rotation_step(const Mat3& R_now, const Mat3& R_goal, double max_angle) {
+  const Eigen::AngleAxisd aa(R_goal * R_now.transpose());
+  if (aa.angle() <= max_angle) return R_goal;
+  return Eigen::AngleAxisd(max_angle, aa.axis()).toRotationMatrix() * R_now;
 }
 
 bool object_in_bin(const GraspScene& s, const mjData* d, int k, double v_rest) {
   const Vec3 p = object_pos(s, d, k);
-  return (p.array() > s.bin_lo.array()).all() && (p.array() < s.bin_hi.array()).all() &&
+  // Objects pile up in the bin: one resting on others may have its centre above the rim and
+  // still be held by the bin. Up to its smallest half extent above the rim its lower part is
+  // inside the walls; higher than that it could only be standing on the rim itself.
+  const double top = s.bin_hi.z() + s.objects[k].half.minCoeff();
+  return (p.head<2>().array() > s.bin_lo.head<2>().array()).all() &&
+         (p.head<2>().array() < s.bin_hi.head<2>().array()).all() && p.z() > s.bin_lo.z() && p.z() < top &&
          object_speed(s, d, k) < v_rest;
 }
 

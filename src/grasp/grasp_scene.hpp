@@ -51,13 +51,18 @@ int object_of_geom(const GraspScene& s, int g);
 
 // Grasp orientation g_t for object k (paper eq. 8): gripper approach axis straight down, the
 // fingers' closing direction (gripper x) across the narrower horizontal side of a box, the yaw
-// chosen among the symmetric ones nearest to yaw_ref; a cylinder keeps yaw_ref.
-Mat3 grasp_rotation(const GraspObject& o, const Mat3& R_obj, double yaw_ref);
+// chosen among the symmetric ones within 3/4 pi of yaw_home as the one nearest to yaw_now (the
+// least rotation); a cylinder keeps yaw_now.
+Mat3 grasp_rotation(const GraspObject& o, const Mat3& R_obj, double yaw_now, double yaw_home);
+// R_goal, or the rotation max_angle from R_now towards it (about the same axis) when it is
+// farther: the orientation goal of one cycle.
+Mat3 rotation_step(const Mat3& R_now, const Mat3& R_goal, double max_angle);
 // Gripper pointing down with yaw about world z (the tcp frame of the home keyframe at yaw 0).
 Mat3 gripper_down(double yaw);
 double gripper_yaw(const Mat3& R_tcp);
 
-// The object rests inside the bin: centre within the bin's inner box, slower than v_rest.
+// The object rests inside the bin: centre within the bin's inner walls, above its floor and at most
+// the object's smallest half extent above the rim (on top of a pile), slower than v_rest.
 bool object_in_bin(const GraspScene& s, const mjData* d, int k, double v_rest);
 
 // Colour order: the objects' indices sorted by the position of their colour in `order`, then

@@ -82,6 +82,30 @@ void OperatorModel::next_object(const OperatorView& v) {
   phase_ = Phase::Approach;
 }
 
+Vec3 OperatorModel::drop_point(const OperatorView& v) {
+  // A person does not drop every object on the same spot: of the four quarters of the bin, the
+  // one whose nearest object already inside is farthest (as perceived; ties: the first).
+  const Vec3 c = 0.5 * (s_.bin_lo + s_.bin_hi), q = 0.25 * (s_.bin_hi - s_.bin_lo);
+  Vec3 best = c;
+  double best_free = -1;
+  for (const Vec3& spot : {Vec3(c.x() - q.x(), c.y() - q.y(), 0), Vec3(c.x() + q.x(), c.y() - q.y(), 0),
+                          Vec3(c.x() - q.x(), c.y() + q.y(), 0), Vec3(c.x() + q.x(), c.y() + q.y(), 0)}) {
+    double free = 1e9;
+    for (std::size_t k = 0; k < v.objects.size(); ++k) {
+      if (static_cast<int>(k) == target_) continue;
+      const Vec3 p = perceived_object(v, static_cast<int>(k));
+      const bool in_bin = (p.head<2>().array() > s_.bin_lo.head<2>().array()).all() &&
+                          (p.head<2>().array() < s_.bin_hi.head<2>().array()).all() && p.z() < s_.table_z + 0.1;
+      if (in_bin) free = std::min(free, (p - spot).head<2>().norm());
+    }
+    if (free > best_free + 1e-9) {
+      best_free = free;
+      best = spot;
+    }
+  }
+  return best;
+}
+
 void OperatorModel::to_stick(const Vec3& v, OperatorCommand& c) {
   for (int i = 0; i < 3; ++i) {
     double a = v[i] / p_.v_max;
@@ -144,6 +168,7 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
       if (tcp.z() - lift_z0_ > p_.lift_check) {
         if (perceived_object(view, target_).z() - obj_z0_ > 0.5 * p_.lift_check) {
           enter(Phase::Carry);
+          drop_ = drop_point(view);
         } else {  // it did not come along: open and try again, or give up on it
           ++failures_;
           grip_ = false;
@@ -157,8 +182,7 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
     }
     case Phase::Carry: {
       grip_ = true;
-      const Vec3 bin = 0.5 * (s_.bin_lo + s_.bin_hi);
-      const Vec3 goal(bin.x(), bin.y(), s_.bin_hi.z() + p_.release_height);
+      const Vec3 goal(drop_.x(), drop_.y(), s_.bin_hi.z() + p_.release_height);
       v = velocity_to(tcp, goal, clearance);
       if (clearance < p_.c_climb) v.z() = std::max(v.z(), p_.v_max * (1 - clearance / p_.c_climb));
       if (perceived_object(view, target_).z() < tcp.z() - 0.1) {  // dropped on the way

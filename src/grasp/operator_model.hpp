@@ -10,7 +10,7 @@
 //     nearest thing it must not touch (the collision map, minus the current target), also noisy.
 //  2. Plan (the colour order is known only to the operator): for each object, go above it,
 //     come down, close, lift (a grasp that did not lift the object is a failure: open, retry),
-//     carry over the bin, open, next.
+//     carry over the emptiest quarter of the bin, open, next.
 //  3. Speed (Fitts' law, closed loop): the desired velocity is k_fitts times the perceived
 //     error (an exponential approach reaches a target of width W from distance D in
 //     ln(D/W)/k_fitts, i.e. Fitts' MT = b log2(2D/W) with b = ln 2 / k_fitts); capped by the
@@ -95,6 +95,7 @@ class OperatorModel {
   Vec3 velocity_to(const Vec3& from, const Vec3& goal, double clearance) const;
   void next_object(const OperatorView& v);
   void to_stick(const Vec3& v, OperatorCommand& c);
+  Vec3 drop_point(const OperatorView& v);
 
   OperatorParams p_;
   const GraspScene& s_;
@@ -109,6 +110,7 @@ class OperatorModel {
   double phase_t0_ = 0;
   double lift_z0_ = 0, obj_z0_ = 0;
   Vec3 hold_xy_ = Vec3::Zero();
+  Vec3 drop_ = Vec3::Zero();  // where over the bin this object is released
   int attempts_ = 0, attempts_total_ = 0, failures_ = 0;
   bool grip_ = false;
   std::vector<OperatorCommand> fifo_;  // reaction delay line

@@ -11,9 +11,12 @@ Arm arm_make(const mjModel* m) {
   arm.m = m;
   for (int i = 0; i < kArmDof; ++i) {
     const std::string name = arm_joint_name(i);
-    const int j = scene_id(m, mjOBJ_JOINT, name);
+    const int j = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+    if (j < 0)
+      throw InputError(scene_name(m) + " has no joint named '" + name +
+                       "': expected a 7-joint arm with hinge joints lwr_a1 ... lwr_a7");
     if (m->jnt_type[j] != mjJNT_HINGE || !m->jnt_limited[j])
-      throw InputError("scene joint '" + name + "': expected a hinge joint with a range");
+      throw InputError(scene_name(m) + ": joint '" + name + "': expected a hinge joint with a range");
     arm.jnt[i] = j;
     arm.qpos_adr[i] = m->jnt_qposadr[j];
     arm.dof_adr[i] = m->jnt_dofadr[j];
@@ -24,17 +27,17 @@ Arm arm_make(const mjModel* m) {
   }
   // An eighth lwr joint means a different arm: refuse rather than silently ignore it.
   if (mj_name2id(m, mjOBJ_JOINT, arm_joint_name(kArmDof).c_str()) >= 0)
-    throw InputError("scene has joint '" + arm_joint_name(kArmDof) + "': expected a 7-joint arm");
+    throw InputError(scene_name(m) + " has joint '" + arm_joint_name(kArmDof) + "': expected a 7-joint arm");
   arm.base_body = scene_id(m, mjOBJ_BODY, "lwr_base");
   arm.flange = scene_id(m, mjOBJ_SITE, "flange");
 
   const int vl = mj_name2id(m, mjOBJ_NUMERIC, "lwr_velocity_limit");
   if (vl < 0 || m->numeric_size[vl] != kArmDof)
-    throw InputError("scene needs <custom><numeric name=\"lwr_velocity_limit\"> with 7 values (rad/s)");
+    throw InputError(scene_name(m) + " needs <custom><numeric name=\"lwr_velocity_limit\"> with 7 values (rad/s)");
   for (int i = 0; i < kArmDof; ++i) {
     arm.v_max[i] = m->numeric_data[m->numeric_adr[vl] + i];
     if (!(arm.v_max[i] > 0))
-      throw InputError("scene numeric 'lwr_velocity_limit': value " + std::to_string(i + 1) +
+      throw InputError(scene_name(m) + ": numeric 'lwr_velocity_limit': value " + std::to_string(i + 1) +
                        " must be positive");
   }
   return arm;

@@ -2,12 +2,39 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "util/error.hpp"
 
 namespace sa {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// The file each loaded model came from. mjModel has no field for it, and the checks that find a
+// scene's content wrong (arm_make, scene_id, ...) get only the model. Sweeps load scenes on
+// several threads, hence the lock.
+std::mutex g_names_lock;
+std::map<const mjModel*, std::string> g_names;
+
+}  // namespace
+
+void scene_delete(mjModel* m) {
+  if (!m) return;
+  {
+    std::lock_guard<std::mutex> lock(g_names_lock);
+    g_names.erase(m);
+  }
+  mj_deleteModel(m);
+}
+
+std::string scene_name(const mjModel* m) {
+  std::lock_guard<std::mutex> lock(g_names_lock);
+  const auto it = g_names.find(m);
+  return it == g_names.end() ? "scene" : "scene '" + it->second + "'";
+}
 
 std::string scene_path(const std::string& name_or_path) {
   if (fs::is_regular_file(name_or_path)) return name_or_path;
@@ -31,6 +58,8 @@ ModelPtr scene_load(const std::string& name_or_path) {
       if (c == '\n') c = ' ';
     throw InputError("scene '" + path + "': not a valid MJCF model: " + msg);
   }
+  std::lock_guard<std::mutex> lock(g_names_lock);
+  g_names[m.get()] = path;
   return m;
 }
 
@@ -51,7 +80,7 @@ int scene_id(const mjModel* m, mjtObj type, const std::string& name) {
                        : type == mjOBJ_ACTUATOR ? "actuator"
                        : type == mjOBJ_KEY   ? "keyframe"
                                              : "element";
-    throw InputError(std::string("scene has no ") + kind + " named '" + name + "'");
+    throw InputError(scene_name(m) + " has no " + kind + " named '" + name + "'");
   }
   return id;
 }
@@ -70,10 +99,14 @@ std::string scene_warning(const mjData* d) {
       "inertia matrix too close to singular", "contact buffer full", "constraint buffer full",
       "visual buffer full", "bad qpos (NaN or huge)", "bad qvel (NaN or huge)",
       "bad qacc (NaN or huge)", "bad ctrl (NaN or huge)"};
-  for (int i = 0; i < mjNWARNING; ++i)
-    if (d->warning[i].number > 0)
-      return std::string("MuJoCo warning: ") + names[i] + " (at time " + std::to_string(d->time) +
-             " s)";
+  // No time in the message: on bad qpos/qvel/qacc MuJoCo has already reset d (time 0 again);
+  // the caller knows the cycle.
+  for (int i = 0; i < mjNWARNING; ++i) {
+    if (d->warning[i].number == 0) continue;
+    const bool dof = i == mjWARN_BADQPOS || i == mjWARN_BADQVEL || i == mjWARN_BADQACC;
+    return std::string("MuJoCo warning: ") + names[i] + (dof ? " at dof " : " (info ") +
+           std::to_string(d->warning[i].lastinfo) + (dof ? "" : ")");
+  }
   return {};
 }
 

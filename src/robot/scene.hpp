@@ -8,8 +8,10 @@
 
 namespace sa {
 
+// Deletes the model and forgets its file name (scene_name).
+void scene_delete(mjModel* m);
 struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
+  void operator()(mjModel* m) const { scene_delete(m); }
 };
 struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
@@ -26,7 +28,11 @@ ModelPtr scene_load(const std::string& name_or_path);
 
 DataPtr data_make(const mjModel* m);
 
-// Id of a named element, or InputError naming the scene, the kind and the name.
+// "scene 'PATH'" for a model from scene_load, else "scene": errors about a scene's content (a
+// missing joint, site, actuator) start with it, so they name the file.
+std::string scene_name(const mjModel* m);
+
+// Id of a named element, or InputError naming the scene file, the kind and the name.
 int scene_id(const mjModel* m, mjtObj type, const std::string& name);
 
 // Resets d to the keyframe `key` if the scene has it (e.g. "home"), else to qpos0; then mj_forward.

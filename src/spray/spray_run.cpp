@@ -138,7 +138,7 @@ JobResult run_job(const SprayJob& job, Config& c, std::uint64_t seed) {
       row.phi = wall_chart(job.wall, phi);
       if (spraying) {
         history.log(phi);
-        task.avoid.points = history.points();
+        task.set_avoid_points(history, x_t);
       }
       const Vec3 h = wall_point(job.wall, h_uv.x(), h_uv.y());
       if (!h.allFinite()) return false;
@@ -173,7 +173,9 @@ JobResult run_job(const SprayJob& job, Config& c, std::uint64_t seed) {
     }
     if (res.stop_reason = scene_warning(d); res.stop_reason.empty()) res.stop_reason = nonfinite_state(m, d);
     if (!res.stop_reason.empty()) {
-      res.stop_reason += " at cycle " + std::to_string(k);
+      char at[64];
+      std::snprintf(at, sizeof(at), " at cycle %d (t = %.2f s)", k, (k + 1) * job.dt);
+      res.stop_reason += at;
       break;
     }
   }

@@ -27,7 +27,15 @@ SprayTask::SprayTask(const Arm& arm, int nozzle_site, Mode mode, const Vec7& x_h
   problem.add_cost(nominal, c.get("task.rho.nominal", 1e-2, kNonNegative));
   problem.add_cost(smooth, c.get("task.rho.smooth", 1.0, kNonNegative));
   problem.add_constraint(gaze_at);
+  // Screening gives the full set's solution at a cost that follows the points near the arm, not
+  // the history (core/avoid_screen.hpp); "full" is the paper's form, for Fig. 7.
+  const bool screening = c.get("task.avoid_screening", std::string("reachable"), {"reachable", "full"}) == "reachable";
   if (mode == Mode::Constraint) problem.add_constraint(avoid);
+  if (mode == Mode::Constraint && screening) screen = std::make_unique<AvoidScreen>(arm, nozzle_site);
+}
+
+void SprayTask::set_avoid_points(const History& e, const Vec7& x_t) {
+  avoid.points = screen ? screen->select(e, avoid.r, x_t, problem.lo(), problem.hi()) : e.points();
 }
 
 void SprayTask::set_goal(const Vec3& p_t, const Vec3& d) {

@@ -7,7 +7,12 @@
 //   task.standoff                   delta*, m (default: the scene's spray_standoff)
 //   task.psi                        spray cone half-angle, rad (GazeAt)
 //   task.avoid_radius               r of AvoidLookAtSphere, m
+//   task.avoid_screening            "reachable" (only points that can become active this cycle,
+//                                   core/avoid_screen.hpp) or "full" (every point, the paper's form)
 //   task.nominal = [7 angles]       x_n, rad (default: the scene's home posture)
+#include <memory>
+
+#include "core/avoid_screen.hpp"
 #include "core/mode.hpp"
 #include "core/problem.hpp"
 #include "core/terms/avoid_look_at_sphere.hpp"
@@ -33,6 +38,7 @@ struct SprayTask {
   GazeAt gaze_at;
   AvoidLookAtSphere avoid;
   Problem problem;
+  std::unique_ptr<AvoidScreen> screen;  // constraint mode with screening on, else null
 
   // standoff and x_home are the defaults of task.standoff and task.nominal (from the scene).
   SprayTask(const Arm& arm, int nozzle_site, Mode mode, const Vec7& x_home, double standoff, Config& c);
@@ -42,6 +48,9 @@ struct SprayTask {
   // Setup phase: the target p_t on the surface and the direction d the nozzle should point along
   // (into the surface, minus its normal) for every term that uses them.
   void set_goal(const Vec3& p_t, const Vec3& d);
+  // Setup phase, after the cycle's bounds are set: the points of e that enter as AvoidLookAtSphere
+  // rows, from x_t (all of them without screening).
+  void set_avoid_points(const History& e, const Vec7& x_t);
 };
 
 }  // namespace sa

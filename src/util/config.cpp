@@ -1,9 +1,13 @@
 #include "util/config.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <sstream>
+#include <string_view>
 
 #include "util/error.hpp"
 
@@ -25,6 +29,114 @@ bool valid_key(const std::string& key) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
       return false;
   return true;
+}
+
+// Well-formed UTF-8 (no overlongs, surrogates or code points past U+10FFFF), as JSON needs: the
+// TOML parser checks its own input, but a bare --set word is not parsed, and one invalid byte in
+// it made the effective config, and so metrics.json, unwritable at the end of a run (found by
+// fuzzing).
+bool valid_utf8(const std::string& s) {
+  static const std::uint32_t min_cp[] = {0, 0x80, 0x800, 0x10000};
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n;
+    std::uint32_t cp;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      n = 1, cp = c & 0x1Fu;
+    } else if ((c & 0xF0) == 0xE0) {
+      n = 2, cp = c & 0x0Fu;
+    } else if ((c & 0xF8) == 0xF0) {
+      n = 3, cp = c & 0x07u;
+    } else {
+      return false;
+    }
+    if (s.size() - i <= n) return false;
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto cc = static_cast<unsigned char>(s[i + k]);
+      if ((cc & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (cc & 0x3Fu);
+    }
+    if (cp < min_cp[n] || (cp >= 0xD800 && cp <= 0xDFFF) || cp > 0x10FFFF) return false;
+    i += n + 1;
+  }
+  return true;
+}
+
+// toml++ 3.3.0 (Debian bookworm) runs into __builtin_unreachable, undefined behaviour, when its
+// whitespace test meets most non-ASCII characters: anywhere outside a string or comment, and after
+// a line-ending backslash in a """ string (upstream marzer/tomlplusplus#190 and #295; found here by
+// fuzzing, e.g. "psi = 0.25 °"). Non-ASCII text is valid TOML only inside strings and comments, so
+// such a document is an error anyway: this finds the first byte that would reach the bug, and the
+// caller reports it instead of parsing. Returns 0 when the text is safe, else that byte's line.
+int toml_unsafe_line(const std::string& s) {
+  enum { kNormal, kComment, kBasic, kLiteral, kMlBasic, kMlLiteral } st = kNormal;
+  int line = 1;
+  bool trimming = false;  // after a line-ending backslash in """: the parser skips whitespace
+  // TOML's escapes: \b \t \n \f \r \" \\ \uXXXX \UXXXXXXXX (and \e, TOML 1.1).
+  const auto valid_escape = [&](std::size_t i) {
+    return i < s.size() && std::string_view("btnfr\"\\uUe").find(s[i]) != std::string_view::npos;
+  };
+  const auto quotes = [&](std::size_t i, char q) {
+    std::size_t n = 0;
+    while (i + n < s.size() && s[i + n] == q) ++n;
+    return n;
+  };
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    const bool ascii = static_cast<unsigned char>(c) < 0x80;
+    if (c == '\n') ++line;
+    switch (st) {
+      case kNormal:
+        if (!ascii) return line;
+        if (c == '#') {
+          st = kComment;
+        } else if (c == '"' || c == '\'') {
+          const bool multi = quotes(i, c) >= 3;
+          st = c == '"' ? (multi ? kMlBasic : kBasic) : (multi ? kMlLiteral : kLiteral);
+          if (multi) i += 2;
+        }
+        break;
+      case kComment:
+        if (c == '\n') st = kNormal;
+        break;
+      case kBasic:
+        // An invalid escape also reaches the bug (in the error path), and is an error anyway.
+        if (c == '\\' && !valid_escape(i + 1)) return line;
+        if (c == '\\' && i + 1 < s.size() && s[i + 1] != '\n') ++i;  // an escaped character
+        else if (c == '"' || c == '\n') st = kNormal;
+        break;
+      case kLiteral:
+        if (c == '\'' || c == '\n') st = kNormal;
+        break;
+      case kMlBasic:
+      case kMlLiteral: {
+        if (trimming) {
+          if (c == ' ' || c == '\t' || c == '\r' || c == '\n') break;
+          if (!ascii) return line;
+          trimming = false;
+        }
+        const char q = st == kMlBasic ? '"' : '\'';
+        if (st == kMlBasic && c == '\\') {
+          std::size_t j = i + 1;
+          while (j < s.size() && (s[j] == ' ' || s[j] == '\t' || s[j] == '\r')) ++j;
+          if (j < s.size() && s[j] == '\n')
+            trimming = true;
+          else if (!valid_escape(i + 1))
+            return line;
+          else
+            ++i;  // an escaped character
+        } else if (c == q && quotes(i, q) >= 3) {
+          i += std::min<std::size_t>(quotes(i, q), 5) - 1;  // up to two quotes end the content
+          st = kNormal;
+        }
+        break;
+      }
+    }
+  }
+  return 0;
 }
 
 std::string format_number(double v) {
@@ -62,8 +174,12 @@ Config Config::load(const std::string& path) {
   if (!in) throw InputError("config '" + path + "': cannot open file");
   Config c;
   c.file_ = path;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (const int line = toml_unsafe_line(text))
+    throw InputError(path + ":" + std::to_string(line) +
+                     ": TOML syntax error: a non-ASCII character outside a string or comment, or an invalid escape");
   try {
-    c.root_ = toml::parse(in, path);
+    c.root_ = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
                      std::string(e.description()));
@@ -81,11 +197,20 @@ void Config::set(const std::string& assignment) {
   if (text.empty()) throw InputError("--set '" + assignment + "': the value is empty");
 
   toml::table parsed;
-  try {
-    parsed = toml::parse("v = " + text);
-  } catch (const toml::parse_error&) {
-    parsed.insert_or_assign("v", text);  // a bare word: take it as a string
+  bool is_toml = toml_unsafe_line("v = " + text) == 0;
+  if (is_toml) {
+    try {
+      parsed = toml::parse("v = " + text);
+    } catch (const toml::parse_error&) {
+      is_toml = false;
+    }
   }
+  if (!is_toml) {  // a bare word: take it as a string
+    if (!valid_utf8(text)) throw InputError("--set '" + assignment + "': the value is not valid UTF-8");
+    parsed.insert_or_assign("v", text);
+  }
+  if (parsed.size() != 1)  // "1\nw = 2" parses as two keys: one value was asked for
+    throw InputError("--set '" + assignment + "': expected a single value");
 
   // Walk/create the tables along the dotted key, then assign the leaf.
   const auto parts = split_key(key);
@@ -109,10 +234,31 @@ bool Config::has(const std::string& key) const { return find(key) != nullptr; }
 
 std::string Config::origin(const std::string& key) const {
   if (auto it = set_origin_.find(key); it != set_origin_.end()) return it->second;
+  // --set a.b.c=1 turns a.b into a table: a getter of a.b must still name that --set string.
+  if (auto it = set_origin_.lower_bound(key + "."); it != set_origin_.end() && it->first.rfind(key + ".", 0) == 0)
+    return it->second;
   if (const auto* n = find(key); n && !file_.empty())
     return file_ + ":" + std::to_string(n->source().begin.line);
   return "default";
 }
+
+namespace {
+
+// What a node holds, for "expected X, got Y" messages: its type and, for a single value, the value.
+std::string got(const toml::node& n) {
+  std::string s(toml::impl::node_type_friendly_names[static_cast<int>(n.type())]);
+  if (n.is_table() || n.is_array()) return s;
+  std::ostringstream os;
+  if (auto str = n.value_exact<std::string>())
+    os << toml::value<std::string>(*str);  // quoted and escaped, as TOML writes it
+  else
+    n.visit([&](const auto& v) { os << v; });
+  std::string text = os.str();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return s + " " + text;
+}
+
+}  // namespace
 
 void Config::fail(const std::string& key, const std::string& what) const {
   throw InputError(origin(key) + ": key '" + key + "': " + what);
@@ -121,7 +267,12 @@ void Config::fail(const std::string& key, const std::string& what) const {
 void Config::record(const std::string& key, nlohmann::json value) {
   read_[key] = true;
   nlohmann::json* j = &used_;
-  for (const auto& p : split_key(key)) j = &(*j)[p];
+  for (const auto& p : split_key(key)) {
+    // Getters of both "a" and "a.b" (a value and a table): the record keeps the latest read.
+    // Indexing a non-object would throw nlohmann's type_error out of a getter (found by fuzzing).
+    if (!j->is_object()) *j = nlohmann::json::object();
+    j = &(*j)[p];
+  }
   *j = std::move(value);
 }
 
@@ -132,7 +283,7 @@ double Config::number(const std::string& key, const toml::node& n, const Range& 
   else if (auto d = n.value_exact<double>())
     v = *d;
   else
-    fail(key, "expected " + r.describe() + ", got " + std::string(toml::impl::node_type_friendly_names[static_cast<int>(n.type())]));
+    fail(key, "expected " + r.describe() + ", got " + got(n));
   const bool ok = std::isfinite(v) && (r.lo_open ? v > r.lo : v >= r.lo) && v <= r.hi;
   if (!ok) fail(key, "value " + format_number(v) + " is out of range: expected " + r.describe());
   return v;
@@ -149,7 +300,7 @@ int Config::get(const std::string& key, int fallback, const Range& range) {
   const toml::node* n = find(key);
   int v = fallback;
   if (n) {
-    if (!n->is_integer()) fail(key, "expected an integer");
+    if (!n->is_integer()) fail(key, "expected an integer, got " + got(*n));
     const double d = number(key, *n, range);
     if (std::abs(d) > 2e9) fail(key, "value " + format_number(d) + " is too large");
     v = static_cast<int>(d);
@@ -162,7 +313,7 @@ bool Config::get(const std::string& key, bool fallback) {
   const toml::node* n = find(key);
   bool v = fallback;
   if (n) {
-    if (!n->is_boolean()) fail(key, "expected true or false");
+    if (!n->is_boolean()) fail(key, "expected true or false, got " + got(*n));
     v = **n->as_boolean();
   }
   record(key, v);
@@ -173,7 +324,7 @@ std::string Config::get(const std::string& key, const char* fallback) {
   const toml::node* n = find(key);
   std::string v = fallback;
   if (n) {
-    if (!n->is_string()) fail(key, "expected a string");
+    if (!n->is_string()) fail(key, "expected a string, got " + got(*n));
     v = **n->as_string();
   }
   record(key, v);
@@ -196,7 +347,7 @@ std::vector<double> Config::get(const std::string& key, const std::vector<double
   std::vector<double> v = fallback;
   if (n) {
     const toml::array* a = n->as_array();
-    if (!a) fail(key, "expected an array of numbers");
+    if (!a) fail(key, "expected an array of numbers, got " + got(*n));
     v.clear();
     for (const auto& e : *a) v.push_back(number(key, e, range));
     if (size > 0 && v.size() != size)
@@ -215,12 +366,13 @@ std::map<std::string, toml::node_view<const toml::node>> Config::section(const s
     const std::string key = prefix + "." + std::string(k.str());
     if (v.is_table() || v.is_array()) fail(key, "expected a single value");
     out.emplace(std::string(k.str()), toml::node_view<const toml::node>(&v));
-    read_[key] = true;
-    nlohmann::json* j = &used_[prefix][std::string(k.str())];
-    if (auto s = v.value_exact<std::string>()) *j = *s;
-    else if (auto i = v.value_exact<int64_t>()) *j = *i;
-    else if (auto d = v.value_exact<double>()) *j = *d;
-    else if (auto b = v.value_exact<bool>()) *j = *b;
+    // Through record(), so that a dotted prefix nests like every other key.
+    nlohmann::json j;
+    if (auto s = v.value_exact<std::string>()) j = *s;
+    else if (auto i = v.value_exact<int64_t>()) j = *i;
+    else if (auto d = v.value_exact<double>()) j = *d;
+    else if (auto b = v.value_exact<bool>()) j = *b;
+    record(key, std::move(j));
   }
   return out;
 }

@@ -1,0 +1,164 @@
+// sabench-ratios: the timing ratios that CI guards, measured in one run so machine speed and load
+// cancel out (never an absolute wall time):
+//   cycle/<mode>/<backend>[/<screening>]/<points>  median cycle time (setup + solve, thread CPU)
+//                                                 in kinematics + Jacobian evaluations
+//   constraint_full_over_screened/<backend>/<n>   what screening saves at n points
+//   slsqp_over_ipopt/<mode>/<n>                   the backends against each other
+//   gA_fast_<beta>/1e5_over_1e3                   growth of the fast g_A with the history
+// Usage:
+//   sabench-ratios --write FILE            measure and write FILE (results/baseline/timing.json)
+//   sabench-ratios --check FILE [--factor F]  measure, fail (exit 1) if a ratio exceeds F times
+//                                          (default 3) the one in FILE
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <random>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "bench_scene.hpp"
+#include "core/modulation.hpp"
+#include "cycle_loop.hpp"
+
+namespace sa {
+namespace {
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+struct CycleResult {
+  double cycle_s = 0, iterations = 0, rows = 0;
+};
+
+// Median over `cycles` cycles after a few warm-up ones (the first solve has no dual warm start).
+CycleResult measure_cycle(const CycleLoopOptions& o, int cycles) {
+  CycleLoop loop(o);
+  for (int i = 0; i < 5; ++i) loop.step();
+  std::vector<double> t;
+  double it = 0, rows = 0;
+  for (int i = 0; i < cycles; ++i) {
+    const CycleReport& r = loop.step();
+    t.push_back(loop.last_cpu_s);
+    it += r.solve.iterations;
+  }
+  rows = loop.rows / loop.cycles;
+  return {median(t), it / cycles, rows};
+}
+
+// Median seconds of one g_A at n points spread over a 0.6 m square (as BM_gA).
+double measure_gA(Modulation::Beta beta, int n) {
+  Modulation mod;
+  mod.eval = Modulation::Eval::Fast;
+  mod.beta = beta;
+  mod.sigma = 0.01;
+  mod.cutoff = 0.03;
+  History e(0, mod.cutoff);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  for (int i = 0; i < n; ++i) e.add(Vec3(0.8, u(rng), 0.6 + u(rng)));
+  std::vector<double> batches;
+  Vec3 phi(0.8, 0.0, 0.6), acc = Vec3::Zero();
+  for (int b = 0; b < 9; ++b) {
+    const double t0 = thread_cpu_s();
+    for (int i = 0; i < 2000; ++i) {
+      phi.y() += 1e-7;
+      acc += g_A(mod, e, phi);
+    }
+    batches.push_back((thread_cpu_s() - t0) / 2000);
+  }
+  if (!acc.allFinite()) std::printf("g_A not finite\n");
+  return median(batches);
+}
+
+nlohmann::json measure() {
+  const double kin = kinematics_jacobian_s();
+  nlohmann::json ratios = nlohmann::json::object(), info = nlohmann::json::object();
+  std::map<std::string, CycleResult> cyc;
+  struct Case {
+    Mode mode;
+    const char* backend;
+    bool screening;
+    int points, cycles;
+  };
+  const Case cases[] = {
+      {Mode::Direct, "ipopt", true, 0, 40},          {Mode::Direct, "slsqp", true, 0, 200},
+      {Mode::Modulation, "ipopt", true, 10000, 40},  {Mode::Modulation, "slsqp", true, 10000, 200},
+      {Mode::Constraint, "ipopt", true, 469, 40},    {Mode::Constraint, "ipopt", false, 469, 20},
+      {Mode::Constraint, "slsqp", true, 469, 40},    {Mode::Constraint, "slsqp", false, 469, 20},
+  };
+  for (const Case& c : cases) {
+    const std::string name = std::string("cycle/") + mode_name(c.mode) + "/" + c.backend +
+                             (c.mode == Mode::Constraint ? (c.screening ? "/screened" : "/full") : "") + "/" +
+                             std::to_string(c.points);
+    const CycleResult r = measure_cycle({c.mode, c.backend, c.screening, c.points}, c.cycles);
+    cyc[name] = r;
+    ratios[name] = r.cycle_s / kin;
+    info[name] = {{"cycle_us", 1e6 * r.cycle_s}, {"iterations", r.iterations}, {"rows", r.rows}};
+  }
+  for (const char* b : {"ipopt", "slsqp"})
+    ratios[std::string("constraint_full_over_screened/") + b + "/469"] =
+        cyc[std::string("cycle/constraint/") + b + "/full/469"].cycle_s /
+        cyc[std::string("cycle/constraint/") + b + "/screened/469"].cycle_s;
+  ratios["slsqp_over_ipopt/modulation/10000"] =
+      cyc["cycle/modulation/slsqp/10000"].cycle_s / cyc["cycle/modulation/ipopt/10000"].cycle_s;
+  ratios["gA_fast_constant/1e5_over_1e3"] =
+      measure_gA(Modulation::Beta::Constant, 100000) / measure_gA(Modulation::Beta::Constant, 1000);
+  ratios["gA_fast_kernel/1e5_over_1e3"] =
+      measure_gA(Modulation::Beta::Kernel, 100000) / measure_gA(Modulation::Beta::Kernel, 1000);
+  nlohmann::json j;
+  j["what"] = "timing ratios measured in one run by build/sabench-ratios (bench/ratio_check.cpp); cycle/* are "
+              "median cycle times (thread CPU) in kinematics+Jacobian evaluations";
+  j["ratios"] = ratios;
+  j["info"] = info;  // absolute times and iterations of this run, for reading, never checked
+  j["info"]["kinematics_jacobian_us"] = 1e6 * kin;
+  return j;
+}
+
+}  // namespace
+}  // namespace sa
+
+int main(int argc, char** argv) {
+  std::string write, check;
+  double factor = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--write")) write = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--check")) check = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--factor")) factor = std::atof(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "usage: sabench-ratios --write FILE | --check FILE [--factor F]\n");
+      return 2;
+    }
+  }
+  if (write.empty() == check.empty() || !(factor >= 1)) {
+    std::fprintf(stderr, "usage: sabench-ratios --write FILE | --check FILE [--factor F]\n");
+    return 2;
+  }
+  const nlohmann::json now = sa::measure();
+  if (!write.empty()) {
+    std::ofstream(write) << now.dump(2) << "\n";
+    std::printf("%s", now.dump(2).c_str());
+    return 0;
+  }
+  std::ifstream in(check);
+  if (!in) {
+    std::fprintf(stderr, "cannot read %s\n", check.c_str());
+    return 2;
+  }
+  const nlohmann::json base = nlohmann::json::parse(in);
+  int bad = 0;
+  for (const auto& [name, b] : base["ratios"].items()) {
+    if (!now["ratios"].contains(name)) continue;
+    const double r = now["ratios"][name].get<double>(), limit = factor * b.get<double>();
+    const bool ok = r <= limit;
+    bad += !ok;
+    std::printf("%-48s %10.3f  baseline %10.3f  limit %10.3f  %s\n", name.c_str(), r, b.get<double>(), limit,
+                ok ? "ok" : "REGRESSION");
+  }
+  return bad ? 1 : 0;
+}

@@ -1,0 +1,99 @@
+// sabench reproduce: every sweep behind the paper's figures and the beyond-paper ones, then
+// scripts/make-figures (figures and REPORT.md). Finished runs are kept, so an interrupted
+// reproduce continues where it stopped. --quick: the sweep files' [quick] versions (about a
+// minute), into results/quick/.
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+
+#include "cli/cmd_sweep.hpp"
+#include "cli/common.hpp"
+#include "harness/atomic_file.hpp"
+#include "harness/machine_context.hpp"
+#include "harness/progress.hpp"
+#include "harness/run_process.hpp"
+#include "harness/sweep_plan.hpp"
+#include "util/error.hpp"
+
+#ifndef SABENCH_SOURCE_DIR
+#define SABENCH_SOURCE_DIR "."
+#endif
+
+namespace sa {
+
+namespace {
+
+// The sweeps, in bench/: the paper's figures first, then those that go beyond it.
+const char* const kSweeps[] = {"fig6", "fig7", "fig4", "walls", "g_a_eval", "history"};
+
+struct ReproduceArgs {
+  bool quick = false, fresh = false, figures = true;
+  int jobs = 0;
+  std::string out;
+};
+
+void run_reproduce(const ReproduceArgs& a) {
+  const std::string src = SABENCH_SOURCE_DIR;
+  const std::string root = a.out.empty() ? (a.quick ? "results/quick" : "results") : a.out;
+  // Load every sweep file first: a bad one is reported before anything runs.
+  std::vector<SweepFile> sweeps;
+  for (const char* name : kSweeps) sweeps.push_back(sweep_file_load(src + "/bench/" + name + ".toml", a.quick));
+
+  const double t0 = now_s();
+  nlohmann::json log = nlohmann::json::array();
+  int worst = kExitOk;
+  for (const auto& s : sweeps) {
+    SweepOptions o;
+    o.jobs = a.jobs;
+    o.fresh = a.fresh;
+    o.out = root + "/" + s.name;
+    std::cout << "== " << s.name << ": " << s.description << "\n" << std::flush;
+    const SweepOutcome r = sweep_run(s, o);
+    const int code = sweep_report(s, o, r);
+    log.push_back({{"sweep", s.name}, {"out", o.out}, {"runs", r.in_shard}, {"skipped", r.skipped}, {"ran", r.ran},
+                   {"failed", r.failed}, {"wall_s", r.wall_s}});
+    if (r.signal) {
+      std::cerr << "sabench: reproduce interrupted; resume with: sabench reproduce" << (a.quick ? " --quick" : "")
+                << (a.out.empty() ? "" : " --out " + a.out) << "\n";
+      std::cout.flush();
+      std::exit(code);
+    }
+    if (code == kExitUsage) std::exit(code);
+    worst = std::max(worst, code);
+  }
+  const double sweeps_s = now_s() - t0;
+  std::vector<std::string> cmd{"sabench", "reproduce"};
+  if (a.quick) cmd.push_back("--quick");
+  nlohmann::json info = {{"command", shell_line(cmd)}, {"quick", a.quick}, {"sweeps", log},
+                         {"sweeps_wall_s", sweeps_s}, {"context", machine_context()}};
+  write_text_atomic(root + "/reproduce.json", info.dump(2) + "\n");
+  if (a.figures) {
+    const std::string py = "/usr/bin/python3 " + shell_line({src + "/scripts/make-figures"}) + " " + shell_line({root});
+    std::cout << "== figures and report: " << py << "\n" << std::flush;
+    const int rc = std::system(py.c_str());
+    if (rc != 0) {
+      std::cerr << "sabench: error: scripts/make-figures failed (status " << rc << ")\n";
+      worst = std::max(worst, static_cast<int>(kExitRuntime));
+    }
+  }
+  std::cout << "reproduce" << (a.quick ? " --quick" : "") << ": " << format_duration(now_s() - t0) << " -> " << root
+            << "\n";
+  std::cout.flush();
+  if (worst != kExitOk) std::exit(worst);
+}
+
+}  // namespace
+
+void add_reproduce_command(CLI::App& app) {
+  auto args = std::make_shared<ReproduceArgs>();
+  CLI::App* cmd = app.add_subcommand("reproduce", "Run every sweep of bench/ and make the figures and REPORT.md");
+  cmd->add_flag("--quick", args->quick, "Small versions of the sweeps (about a minute), into results/quick/");
+  cmd->add_option("--jobs,-j", args->jobs, "Runs at a time (default: each sweep file's jobs, else the number of cores)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--out", args->out, "Results root (default results, results/quick with --quick)");
+  cmd->add_flag("--fresh", args->fresh, "Discard earlier results of the sweeps first");
+  cmd->add_flag("!--no-figures", args->figures, "Skip scripts/make-figures");
+  cmd->callback([args] { run_reproduce(*args); });
+}
+
+}  // namespace sa

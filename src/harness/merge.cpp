@@ -1,0 +1,105 @@
+#include "harness/merge.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <map>
+
+#include "harness/atomic_file.hpp"
+#include "harness/sweep_dir.hpp"
+#include "harness/sweep_results.hpp"
+#include "util/error.hpp"
+
+namespace sa {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void copy_dir_atomic(const fs::path& from, const fs::path& to) {
+  const fs::path tmp = to.parent_path() / (std::string(".") + to.filename().string() + ".merge-" + std::to_string(getpid()));
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::copy(from, tmp, fs::copy_options::recursive, ec);
+  if (!ec) {
+    fs::remove_all(to, ec);
+    fs::rename(tmp, to, ec);
+  }
+  if (ec) {
+    fs::remove_all(tmp);
+    throw RuntimeError("cannot copy '" + from.string() + "' to '" + to.string() + "': " + ec.message());
+  }
+}
+
+}  // namespace
+
+MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::string& out) {
+  if (inputs.empty()) throw InputError("merge: give one or more sweep output directories");
+  std::error_code ec;
+  const fs::path out_abs = fs::weakly_canonical(out, ec);
+  nlohmann::json first;
+  for (const auto& d : inputs) {
+    const auto info = sweep_dir_info(d);
+    if (!info) throw InputError("merge: '" + d + "' is not a sweep output directory (no readable sweep.json)");
+    if (fs::weakly_canonical(d, ec) == out_abs)
+      throw InputError("merge: --out '" + out + "' is also an input; merge into a new directory");
+    if (first.is_null())
+      first = *info;
+    else if (info->value("hash", "") != first.value("hash", ""))
+      throw InputError("merge: '" + d + "' comes from a different sweep (" + info->value("sweep", "?") + ", hash " +
+                       info->value("hash", "?") + ") than '" + inputs.front() + "' (" + first.value("sweep", "?") +
+                       ", hash " + first.value("hash", "?") + "); only shards of one sweep can be merged");
+  }
+  if (const auto existing = sweep_dir_info(out); existing && existing->value("hash", "") != first.value("hash", ""))
+    throw InputError("merge: --out '" + out + "' holds the results of a different sweep (hash " +
+                     existing->value("hash", "?") + "); choose another --out");
+
+  fs::create_directories(fs::path(out) / "runs", ec);
+  if (!ec) fs::create_directories(fs::path(out) / "logs", ec);
+  if (ec) throw RuntimeError("--out '" + out + "': cannot create directory: " + ec.message());
+  write_text_atomic(out + "/sweep.json", first.dump(2) + "\n");
+
+  // Finished runs win over failed records of the same run; the first input wins among equals.
+  std::map<int, std::pair<std::string, nlohmann::json>> chosen;  // index -> (input dir, record)
+  for (const auto& d : inputs)
+    for (auto& rec : run_records(d)) {
+      const int i = rec["index"].get<int>();
+      auto it = chosen.find(i);
+      if (it != chosen.end() && it->second.second["key"] != rec["key"])
+        throw InputError("merge: run " + rec["id"].get<std::string>() + " differs between '" + it->second.first +
+                         "' and '" + d + "' (keys " + it->second.second["key"].get<std::string>() + ", " +
+                         rec["key"].get<std::string>() + ")");
+      const bool better = it == chosen.end() ||
+                          (it->second.second.value("status", "") == "failed" && rec.value("status", "") != "failed");
+      if (better) chosen[i] = {d, rec};
+    }
+
+  MergeOutcome m;
+  m.total = first.value("runs", 0);
+  m.sweep_file = first.value("file", "");
+  for (const auto& [i, src] : chosen) {
+    const auto& [d, rec] = src;
+    const std::string id = rec["id"].get<std::string>();
+    if (rec.value("status", "") != "failed") {
+      copy_dir_atomic(fs::path(d) / "runs" / id, fs::path(out) / "runs" / id);
+      ++m.merged;
+    }
+    if (fs::exists(fs::path(d) / "logs" / (id + ".log")))
+      fs::copy_file(fs::path(d) / "logs" / (id + ".log"), fs::path(out) / "logs" / (id + ".log"),
+                    fs::copy_options::overwrite_existing, ec);
+    write_text_atomic(out + "/runs/" + id + ".json", rec.dump(2) + "\n");
+  }
+  const size_t width = std::max<size_t>(4, std::to_string(m.total ? m.total - 1 : 0).size());
+  for (int i = 0; i < m.total; ++i) {
+    auto it = chosen.find(i);
+    if (it == chosen.end() || it->second.second.value("status", "") == "failed") {
+      std::string id = std::to_string(i);
+      id.insert(0, width - id.size(), '0');
+      m.missing.push_back(id);
+    }
+  }
+  sweep_results_write(out);
+  return m;
+}
+
+}  // namespace sa

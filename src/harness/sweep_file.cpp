@@ -1,0 +1,251 @@
+#include "harness/sweep_file.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "harness/atomic_file.hpp"
+#include "harness/hash.hpp"
+#include "util/error.hpp"
+
+namespace sa {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> kTopKeys{"experiment", "description", "config", "seed", "repetitions", "seeds",
+                                        "trials",     "jobs",        "base",   "grid", "cases",       "quick"};
+
+class Parser {
+ public:
+  Parser(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
+    std::string where = path_;
+    if (n && n->source().begin.line > 0) where += ":" + std::to_string(n->source().begin.line);
+    throw InputError(where + ": " + (key.empty() ? "" : "key '" + key + "': ") + what);
+  }
+
+  // The value as TOML text, e.g. "direct" -> "\"direct\"".
+  static std::string text(const toml::node& n) {
+    toml::table t;
+    t.insert("v", n);
+    std::ostringstream os;
+    os << toml::toml_formatter(t, toml::format_flags::none);
+    std::string s = os.str();
+    s = s.substr(s.find('=') + 1);
+    while (!s.empty() && (s.front() == ' ')) s.erase(s.begin());
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    return s;
+  }
+
+  void check_key(const toml::node& n, const std::string& key) const {
+    bool ok = !key.empty() && key.front() != '.' && key.back() != '.' && key.find("..") == std::string::npos;
+    for (char c : key) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
+    if (!ok) fail(&n, key, "not a config key: expected letters, digits, '_', '-' and dots, e.g. modulation.eval");
+  }
+
+  // Leaves of a table as dotted keys (tables are descended into, arrays are values).
+  void leaves(const toml::table& t, const std::string& prefix,
+              const std::function<void(const std::string&, const toml::node&)>& f) const {
+    for (const auto& [k, v] : t) {
+      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      if (const auto* sub = v.as_table()) {
+        if (sub->empty()) fail(&v, key, "an empty table: expected config keys in it");
+        leaves(*sub, key, f);
+      } else {
+        check_key(v, key);
+        f(key, v);
+      }
+    }
+  }
+
+  std::vector<Assignment> assignments(const toml::node& n, const std::string& where) const {
+    const toml::table* t = n.as_table();
+    if (!t) fail(&n, where, "expected a table of config keys, e.g. [" + where + "] followed by key = value lines");
+    std::vector<Assignment> out;
+    leaves(*t, "", [&](const std::string& key, const toml::node& v) { out.push_back({key, text(v)}); });
+    return out;
+  }
+
+  std::int64_t integer(const toml::table& root, const std::string& key, std::int64_t fallback, std::int64_t lo,
+                       std::int64_t hi) const {
+    const toml::node* n = root.get(key);
+    if (!n) return fallback;
+    if (!n->is_integer()) fail(n, key, "expected an integer >= " + std::to_string(lo));
+    const std::int64_t v = **n->as_integer();
+    if (v < lo || v > hi)
+      fail(n, key, "value " + std::to_string(v) + " is out of range: expected an integer from " + std::to_string(lo) +
+                       " to " + std::to_string(hi));
+    return v;
+  }
+
+  std::string string(const toml::table& root, const std::string& key) const {
+    const toml::node* n = root.get(key);
+    if (!n) return {};
+    if (!n->is_string()) fail(n, key, "expected a string");
+    return **n->as_string();
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// Applies the [quick] table onto the top level: tables merge key by key, anything else replaces.
+void merge_into(toml::table& dst, const toml::table& src) {
+  for (const auto& [k, v] : src) {
+    toml::node* d = dst.get(k.str());
+    if (d && d->is_table() && v.is_table())
+      merge_into(*d->as_table(), *v.as_table());
+    else
+      dst.insert_or_assign(k, v);
+  }
+}
+
+void check_top_keys(const Parser& p, const toml::table& t, const std::string& prefix, bool in_quick) {
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    const bool known = std::find(kTopKeys.begin(), kTopKeys.end(), key) != kTopKeys.end();
+    if (!known || (in_quick && (key == "quick" || key == "description"))) {
+      std::string list;
+      for (const auto& s : kTopKeys)
+        if (!in_quick || (s != "quick" && s != "description")) list += (list.empty() ? "" : ", ") + s;
+      p.fail(&v, prefix + key, "unknown key; a sweep file has: " + list +
+                                   " (config keys of the experiment go into [base], [grid] or [[cases]])");
+    }
+  }
+}
+
+}  // namespace
+
+std::string value_display(const std::string& t) {
+  if (t.size() >= 2 && (t.front() == '"' || t.front() == '\'') && t.back() == t.front()) return t.substr(1, t.size() - 2);
+  return t;
+}
+
+SweepFile sweep_file_load(const std::string& path, bool quick) {
+  Parser p(path);
+  if (!fs::is_regular_file(path)) throw InputError("sweep file '" + path + "': no such file");
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
+                     std::string(e.description()));
+  }
+  check_top_keys(p, root, "", false);
+  SweepFile s;
+  s.path = path;
+  s.name = fs::path(path).stem().string();
+  s.quick = quick;
+  if (const toml::node* q = root.get("quick")) {
+    if (!q->is_table()) p.fail(q, "quick", "expected a table of overrides, e.g. [quick] followed by repetitions = 1");
+    check_top_keys(p, *q->as_table(), "quick.", true);
+    if (quick) merge_into(root, toml::table(*q->as_table()));
+  }
+
+  const toml::node* exp = root.get("experiment");
+  if (!exp) throw InputError(path + ": missing required key 'experiment': expected \"spray\" or \"grasp\"");
+  s.experiment = p.string(root, "experiment");
+  if (s.experiment != "spray" && s.experiment != "grasp")
+    p.fail(exp, "experiment", "value '" + s.experiment + "' is not one of: spray, grasp");
+  s.description = p.string(root, "description");
+
+  if (root.get("config")) {
+    const std::string c = p.string(root, "config");
+    const fs::path resolved = fs::path(c).is_absolute() ? fs::path(c) : fs::path(path).parent_path() / c;
+    if (!fs::is_regular_file(resolved))
+      p.fail(root.get("config"), "config", "no such file '" + resolved.string() + "' (relative paths are taken from the sweep file's directory)");
+    s.config = resolved.string();
+  }
+
+  // Seeds: an explicit list, or `repetitions` consecutive seeds from `seed`.
+  if (const toml::node* n = root.get("seeds")) {
+    if (root.get("seed") || root.get("repetitions"))
+      p.fail(n, "seeds", "give either seeds = [...] or seed/repetitions, not both");
+    const toml::array* a = n->as_array();
+    if (!a || a->empty()) p.fail(n, "seeds", "expected a non-empty list of non-negative integers, e.g. seeds = [1, 2, 3]");
+    std::set<std::uint64_t> seen;
+    for (const auto& e : *a) {
+      if (!e.is_integer() || **e.as_integer() < 0) p.fail(n, "seeds", "expected non-negative integers, got " + Parser::text(e));
+      const auto v = static_cast<std::uint64_t>(**e.as_integer());
+      if (!seen.insert(v).second) p.fail(n, "seeds", "seed " + std::to_string(v) + " is listed twice");
+      s.seeds.push_back(v);
+    }
+  } else {
+    const std::int64_t seed = p.integer(root, "seed", 1, 0, std::int64_t(1) << 53);
+    const std::int64_t reps = p.integer(root, "repetitions", 1, 1, 100000);
+    for (std::int64_t i = 0; i < reps; ++i) s.seeds.push_back(static_cast<std::uint64_t>(seed + i));
+  }
+
+  if (root.get("trials") && s.experiment != "grasp")
+    p.fail(root.get("trials"), "trials", "only the grasp experiment has trials; use repetitions or run.repetitions");
+  s.trials = static_cast<int>(p.integer(root, "trials", 1, 1, 1000));
+  s.jobs = static_cast<int>(p.integer(root, "jobs", 0, 1, 4096));
+
+  if (const toml::node* n = root.get("base")) s.base = p.assignments(*n, "base");
+
+  std::set<std::string> grid_keys;
+  if (const toml::node* n = root.get("grid")) {
+    const toml::table* t = n->as_table();
+    if (!t) p.fail(n, "grid", "expected a table of lists, e.g. [grid] followed by mode = [\"direct\", \"modulation\"]");
+    if (t->empty()) p.fail(n, "grid", "the grid is empty: give at least one key with a list of values, or leave [grid] out");
+    p.leaves(*t, "", [&](const std::string& key, const toml::node& v) {
+      const toml::array* a = v.as_array();
+      if (!a) p.fail(&v, "grid." + key, "expected a list of values, e.g. [" + Parser::text(v) + "]");
+      if (a->empty()) p.fail(&v, "grid." + key, "the list is empty: expected at least one value");
+      GridAxis axis{key, {}};
+      std::set<std::string> seen;
+      for (const auto& e : *a) {
+        if (e.is_table()) p.fail(&v, "grid." + key, "expected values, got a table");
+        const std::string t_e = Parser::text(e);
+        if (!seen.insert(t_e).second) p.fail(&v, "grid." + key, "value " + t_e + " is listed twice");
+        axis.values.push_back(t_e);
+      }
+      grid_keys.insert(key);
+      s.grid.push_back(std::move(axis));
+    });
+  }
+
+  if (const toml::node* n = root.get("cases")) {
+    const toml::array* a = n->as_array();
+    if (!a || !a->is_array_of_tables() || a->empty())
+      p.fail(n, "cases", "expected one or more [[cases]] tables of config keys");
+    for (const auto& e : *a) {
+      auto c = p.assignments(e, "cases");
+      if (c.empty()) p.fail(&e, "cases", "an empty case: give at least one config key");
+      for (const auto& as : c)
+        if (grid_keys.count(as.key)) p.fail(&e, "cases", "key '" + as.key + "' is in both [grid] and [[cases]]");
+      s.cases.push_back(std::move(c));
+    }
+  }
+  if (s.cases.empty()) s.cases.emplace_back();
+
+  // The hash covers what defines the runs, including the config file's content.
+  std::string canon = "experiment=" + s.experiment + "\ntrials=" + std::to_string(s.trials) + "\n";
+  if (!s.config.empty()) canon += "config=" + hash_hex(read_text(s.config)) + "\n";
+  for (const auto& a : s.base) canon += "base:" + a.set() + "\n";
+  for (const auto& g : s.grid) {
+    canon += "grid:" + g.key + "=";
+    for (const auto& v : g.values) canon += v + "|";
+    canon += "\n";
+  }
+  for (const auto& c : s.cases) {
+    canon += "case:";
+    for (const auto& a : c) canon += a.set() + ";";
+    canon += "\n";
+  }
+  canon += "seeds:";
+  for (auto v : s.seeds) canon += std::to_string(v) + ",";
+  s.hash = hash_hex(canon);
+  return s;
+}
+
+}  // namespace sa

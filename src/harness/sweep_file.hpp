@@ -1,0 +1,64 @@
+#pragma once
+// A sweep file (bench/NAME.toml): which experiment, the base configuration, the parameters to vary,
+// the seeds. Example:
+//
+//   experiment = "spray"                  # spray | grasp
+//   description = "Fig. 6: direct control against input modulation"
+//   config = "base.toml"                  # optional config file, relative to the sweep file
+//   repetitions = 3                       # seeds seed, seed+1, ... (default 1; or seeds = [1, 5, 9])
+//   seed = 1
+//   trials = 5                            # grasp only: trials per run (sabench grasp --trials)
+//   jobs = 1                              # optional default for --jobs (e.g. 1 for timing sweeps)
+//   [base]                                # config keys of every run, as --set
+//   "render.enabled" = false
+//   [grid]                                # every combination of these lists
+//   mode = ["direct", "modulation"]
+//   scene = ["spray", "spray_curved"]
+//   [[cases]]                             # a list of explicit settings, each crossed with the grid
+//   "modulation.eval" = "direct"
+//   [quick]                               # overrides for --quick (same keys as the top level)
+//   base = { "operator.points" = 60 }
+//
+// Runs are cases x grid x seeds in that nesting order (grid keys in alphabetical order, as TOML
+// tables keep them; the last varies fastest, then the seed); a run's configuration is the config file, then [base], then its case, then its
+// grid values. Every error names the file, the line and the key.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sa {
+
+// A config key and its value as TOML text ("0.5", "\"direct\"", "[1, 2]"): passed on as --set.
+struct Assignment {
+  std::string key, value;
+  std::string set() const { return key + "=" + value; }
+};
+
+struct GridAxis {
+  std::string key;
+  std::vector<std::string> values;  // TOML text, at least one
+};
+
+struct SweepFile {
+  std::string path;         // as given
+  std::string name;         // file stem: the default output is results/NAME
+  std::string description;
+  std::string experiment;   // "spray" or "grasp"
+  std::string config;       // base config file (resolved path) or ""
+  std::vector<Assignment> base;
+  std::vector<GridAxis> grid;
+  std::vector<std::vector<Assignment>> cases;  // at least one (possibly empty) case
+  std::vector<std::uint64_t> seeds;            // at least one
+  int trials = 1;           // grasp: trials per run
+  int jobs = 0;             // default worker count; 0 = the number of cores
+  bool quick = false;       // the [quick] overrides were applied
+  std::string hash;         // of everything that defines the runs (not description, jobs)
+};
+
+// Parses and checks the file; with quick, applies its [quick] table first. Throws InputError.
+SweepFile sweep_file_load(const std::string& path, bool quick = false);
+
+// A TOML value as the text shown in tables: strings without their quotes.
+std::string value_display(const std::string& toml_text);
+
+}  // namespace sa

@@ -1,0 +1,87 @@
+#include "harness/sweep_plan.hpp"
+
+#include "harness/hash.hpp"
+
+namespace sa {
+
+std::vector<RunSpec> sweep_runs(const SweepFile& s) {
+  // Grid combinations as an odometer over the axes, the last axis fastest.
+  std::vector<std::vector<Assignment>> combos;
+  std::vector<size_t> at(s.grid.size(), 0);
+  for (bool more = true; more;) {
+    std::vector<Assignment> c;
+    for (size_t i = 0; i < s.grid.size(); ++i) c.push_back({s.grid[i].key, s.grid[i].values[at[i]]});
+    combos.push_back(std::move(c));
+    more = false;
+    for (size_t i = s.grid.size(); i-- > 0;) {
+      if (++at[i] < s.grid[i].values.size()) {
+        more = true;
+        break;
+      }
+      at[i] = 0;
+    }
+  }
+
+  const size_t total = s.cases.size() * combos.size() * s.seeds.size();
+  const size_t width = std::max<size_t>(4, std::to_string(total ? total - 1 : 0).size());
+  std::vector<RunSpec> runs;
+  for (const auto& c : s.cases)
+    for (const auto& g : combos)
+      for (std::uint64_t seed : s.seeds) {
+        RunSpec r;
+        r.index = static_cast<int>(runs.size());
+        r.id = std::to_string(r.index);
+        r.id.insert(0, width - r.id.size(), '0');
+        r.params = c;
+        r.params.insert(r.params.end(), g.begin(), g.end());
+        r.seed = seed;
+        std::string canon = s.hash + "|" + std::to_string(r.index) + "|" + std::to_string(seed);
+        for (const auto& a : r.params) (canon += "|") += a.set();
+        r.key = hash_hex(canon);
+        runs.push_back(std::move(r));
+      }
+  return runs;
+}
+
+std::vector<std::string> run_command(const SweepFile& s, const RunSpec& r, const std::string& binary,
+                                     const std::string& out_dir) {
+  std::vector<std::string> argv{binary, s.experiment};
+  if (s.experiment == "grasp") {
+    argv.push_back("--trials");
+    argv.push_back(std::to_string(s.trials));
+  }
+  if (!s.config.empty()) {
+    argv.push_back("--config");
+    argv.push_back(s.config);
+  }
+  auto add_set = [&](const Assignment& a) {
+    argv.push_back("--set");
+    argv.push_back(a.set());
+  };
+  for (const auto& a : s.base) add_set(a);
+  for (const auto& a : r.params) add_set(a);
+  argv.push_back("--seed");
+  argv.push_back(std::to_string(r.seed));
+  argv.push_back("--out");
+  argv.push_back(out_dir);
+  return argv;
+}
+
+std::string shell_line(const std::vector<std::string>& argv) {
+  std::string out;
+  for (const auto& a : argv) {
+    bool plain = !a.empty();
+    for (char c : a) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || std::string("_-./=:,+").find(c) != std::string::npos);
+    if (!out.empty()) out += ' ';
+    if (plain) {
+      out += a;
+    } else {
+      out += '\'';
+      for (char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+      out += '\'';
+    }
+  }
+  return out;
+}
+
+}  // namespace sa

@@ -1,0 +1,173 @@
+#include "harness/sweep_results.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "harness/atomic_file.hpp"
+#include "harness/machine_context.hpp"
+#include "harness/sweep_dir.hpp"
+#include "util/stats.hpp"
+
+namespace sa {
+
+namespace {
+
+bool skipped_metric(const std::string& key) {
+  return key == "config" || key == "seed" || key.rfind("paper_", 0) == 0;
+}
+
+// Scalar leaves of metrics.json with dotted names; arrays (per-trial lists) are left out.
+void flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std::pair<std::string, nlohmann::json>>& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (prefix.empty() && skipped_metric(it.key())) continue;
+    if (it->is_object())
+      flatten(*it, key, out);
+    else if (!it->is_array())
+      out.emplace_back(key, *it);
+  }
+}
+
+std::string cell(const nlohmann::json& v) {
+  std::string s = v.is_string() ? v.get<std::string>() : v.is_null() ? "" : v.dump();
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : c == '\n' ? std::string(" ") : std::string(1, c);
+  return q + "\"";
+}
+
+// Appends keys not seen yet, keeping first-appearance order.
+void add_columns(std::vector<std::string>& cols, const std::vector<std::string>& keys) {
+  for (const auto& k : keys)
+    if (std::find(cols.begin(), cols.end(), k) == cols.end()) cols.push_back(k);
+}
+
+}  // namespace
+
+bool is_timing_column(const std::string& name) {
+  return name == "wall_s" || name == "run_time_s" || name.find("setup_s") != std::string::npos ||
+         name.find("solve_s") != std::string::npos || name.find("variance") != std::string::npos;
+}
+
+void sweep_results_write(const std::string& dir) {
+  const auto info = sweep_dir_info(dir);
+  const std::vector<nlohmann::json> records = run_records(dir);
+
+  struct Row {
+    const nlohmann::json* rec;
+    std::map<std::string, nlohmann::json> metrics;
+  };
+  std::vector<Row> rows;
+  std::vector<std::string> param_cols, metric_cols;
+  for (const auto& rec : records) {
+    Row row{&rec, {}};
+    std::vector<std::string> keys;
+    for (const auto& p : rec["params"]) keys.push_back(p[0].get<std::string>());
+    add_columns(param_cols, keys);
+    keys.clear();
+    if (rec.value("status", "") != "failed") {
+      const std::string text = read_text(dir + "/runs/" + rec["id"].get<std::string>() + "/metrics.json");
+      const auto m = nlohmann::json::parse(text, nullptr, false);
+      if (m.is_object()) {
+        std::vector<std::pair<std::string, nlohmann::json>> flat;
+        flatten(m, "", flat);
+        for (auto& [k, v] : flat) {
+          keys.push_back(k);
+          row.metrics[k] = v;
+        }
+      }
+    }
+    // A metric that repeats a varied parameter (e.g. spray's "mode") would be a second column of
+    // the same name.
+    keys.erase(std::remove_if(keys.begin(), keys.end(),
+                              [&](const std::string& k) { return std::find(param_cols.begin(), param_cols.end(), k) != param_cols.end(); }),
+               keys.end());
+    add_columns(metric_cols, keys);
+    rows.push_back(std::move(row));
+  }
+
+  // runs.csv
+  std::string csv = "run,status";
+  for (const auto& c : param_cols) (csv += ",") += cell(c);
+  csv += ",seed";
+  for (const auto& c : metric_cols) (csv += ",") += cell(c);
+  csv += ",wall_s,error\n";
+  for (const auto& row : rows) {
+    const auto& rec = *row.rec;
+    std::map<std::string, std::string> params;
+    for (const auto& p : rec["params"]) params[p[0].get<std::string>()] = p[2].get<std::string>();
+    csv += rec["id"].get<std::string>() + "," + rec.value("status", "");
+    for (const auto& c : param_cols) (csv += ",") += params.count(c) ? cell(params[c]) : "";
+    (csv += ",") += rec["seed"].dump();
+    for (const auto& c : metric_cols) (csv += ",") += row.metrics.count(c) ? cell(row.metrics.at(c)) : "";
+    ((((csv += ",") += cell(rec.value("wall_s", nlohmann::json()))) += ",") += cell(rec.value("error", ""))) += "\n";
+  }
+  write_text_atomic(dir + "/runs.csv", csv);
+
+  // summary.json: groups of runs with equal parameters, in order of first appearance.
+  std::vector<std::pair<std::string, std::vector<const Row*>>> groups;
+  for (const auto& row : rows) {
+    const std::string g = row.rec->at("params").dump();
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& e) { return e.first == g; });
+    if (it == groups.end()) groups.push_back({g, {&row}});
+    else it->second.push_back(&row);
+  }
+  nlohmann::json jg = nlohmann::json::array();
+  int finished = 0, failed = 0, stopped = 0;
+  for (const auto& row : rows) {
+    const std::string st = row.rec->value("status", "");
+    finished += st != "failed";
+    failed += st == "failed";
+    stopped += st == "stopped";
+  }
+  for (const auto& [key, members] : groups) {
+    nlohmann::json params = nlohmann::json::object();
+    for (const auto& p : members.front()->rec->at("params")) params[p[0].get<std::string>()] = p[2];
+    nlohmann::json seeds = nlohmann::json::array(), stats = nlohmann::json::object();
+    int n_ok = 0;
+    for (const Row* r : members) {
+      seeds.push_back(r->rec->at("seed"));
+      n_ok += r->rec->value("status", "") != "failed";
+    }
+    for (const auto& c : metric_cols) {
+      std::vector<double> v;
+      for (const Row* r : members) {
+        auto it = r->metrics.find(c);
+        if (it == r->metrics.end()) continue;
+        if (it->second.is_number() || it->second.is_boolean()) {
+          const double x = it->second.is_boolean() ? (it->second.get<bool>() ? 1.0 : 0.0) : it->second.get<double>();
+          if (std::isfinite(x)) v.push_back(x);
+        }
+      }
+      if (v.empty()) continue;
+      stats[c] = {{"mean", stats_mean(v)},
+                  {"median", stats_median(v)},
+                  {"std", stats_std(v)},
+                  {"min", *std::min_element(v.begin(), v.end())},
+                  {"max", stats_max(v)},
+                  {"n", v.size()}};
+    }
+    jg.push_back({{"params", params}, {"runs", members.size()}, {"finished", n_ok}, {"seeds", seeds}, {"metrics", stats}});
+  }
+  nlohmann::json hosts = nlohmann::json::array();
+  for (const auto& row : rows) {
+    const auto h = row.rec->value("host", "");
+    if (!h.empty() && std::find(hosts.begin(), hosts.end(), h) == hosts.end()) hosts.push_back(h);
+  }
+  nlohmann::json summary = {
+      {"sweep", info ? info->value("sweep", "") : ""},
+      {"file", info ? info->value("file", "") : ""},
+      {"quick", info ? info->value("quick", false) : false},
+      {"hash", info ? info->value("hash", "") : ""},
+      {"experiment", info ? info->value("experiment", "") : ""},
+      {"runs", {{"total", info ? info->value("runs", 0) : 0}, {"finished", finished}, {"stopped", stopped}, {"failed", failed}}},
+      {"hosts", hosts},
+      {"context", machine_context()},
+      {"groups", jg}};
+  write_text_atomic(dir + "/summary.json", summary.dump(2) + "\n");
+}
+
+}  // namespace sa

@@ -1,0 +1,22 @@
+#pragma once
+// runs.csv and summary.json of a sweep directory, rebuilt from its run records and the runs' own
+// metrics.json (so a merged directory and a directory that grew over several interrupted
+// sessions produce them the same way).
+//
+// runs.csv: one row per run, by index: run, status, the varied parameters, seed, then every
+// scalar metric of metrics.json flattened with dotted names (not the effective config, per-trial
+// arrays or the paper's reference numbers), then wall_s and error.
+// summary.json: for every parameter setting (the runs that differ only in seed) the mean,
+// median, std, min and max of every numeric metric over its finished runs, plus the machine
+// context (harness/machine_context.hpp) and the sweep's identity.
+#include <string>
+
+namespace sa {
+
+void sweep_results_write(const std::string& dir);
+
+// Columns that hold wall-clock measurements: they differ from run to run and machine to machine,
+// so equality checks between runs (determinism, shards) leave them out.
+bool is_timing_column(const std::string& name);
+
+}  // namespace sa

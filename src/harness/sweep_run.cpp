@@ -1,0 +1,214 @@
+#include "harness/sweep_run.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "harness/atomic_file.hpp"
+#include "harness/progress.hpp"
+#include "harness/run_process.hpp"
+#include "harness/sweep_dir.hpp"
+#include "harness/sweep_plan.hpp"
+#include "harness/sweep_results.hpp"
+#include "util/error.hpp"
+
+namespace sa {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+volatile sig_atomic_t g_signal = 0;
+
+void on_signal(int sig) {
+  if (!g_signal) g_signal = sig;
+}
+
+// Installs the handlers for the sweep's lifetime and restores the previous ones after.
+class SignalScope {
+ public:
+  SignalScope() {
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalScope() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+// The line that says why a run failed: sabench's own error line if there is one, else the last.
+std::string failure_line(const std::string& log) {
+  std::string last, err;
+  size_t pos = 0;
+  while (pos < log.size()) {
+    size_t nl = log.find('\n', pos);
+    if (nl == std::string::npos) nl = log.size();
+    const std::string line = log.substr(pos, nl - pos);
+    if (!line.empty()) last = line;
+    if (line.rfind("sabench: error:", 0) == 0) err = line;
+    pos = nl + 1;
+  }
+  return err.empty() ? last : err;
+}
+
+std::string host_name() {
+  char host[256] = "";
+  gethostname(host, sizeof(host) - 1);
+  return host;
+}
+
+}  // namespace
+
+int sweep_signal_received() { return g_signal; }
+
+std::string sweep_resume_command(const SweepFile& s, const SweepOptions& o) {
+  std::vector<std::string> argv{"sabench", "sweep", s.path};
+  if (s.quick) argv.push_back("--quick");
+  if (!o.shard.all()) argv.insert(argv.end(), {"--shard", o.shard.str()});
+  argv.insert(argv.end(), {"--out", o.out});
+  if (o.jobs > 0) argv.insert(argv.end(), {"--jobs", std::to_string(o.jobs)});
+  return shell_line(argv);
+}
+
+SweepOutcome sweep_run(const SweepFile& s, const SweepOptions& o) {
+  const double t0 = now_s();
+  SweepOutcome out;
+  const std::vector<RunSpec> runs = sweep_runs(s);
+  out.total = static_cast<int>(runs.size());
+  sweep_dir_open(o.out, s, out.total, o.fresh);
+
+  std::vector<const RunSpec*> pending;
+  for (const auto& r : runs) {
+    if (!o.shard.has(r.index)) continue;
+    ++out.in_shard;
+    if (run_finished(o.out, r))
+      ++out.skipped;
+    else
+      pending.push_back(&r);
+  }
+  const std::string binary = self_exe();
+  const std::string host = host_name();
+  int jobs = o.jobs > 0 ? o.jobs : s.jobs > 0 ? s.jobs : static_cast<int>(std::thread::hardware_concurrency());
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(pending.size())));
+
+  SignalScope signals;
+  g_signal = 0;
+  std::atomic<size_t> next{0};
+  std::atomic<int> done{0}, failed{0}, stopped{0}, discarded{0}, workers_left{jobs};
+  std::atomic<bool> halt{false};  // a run rejected its configuration: start no more
+  std::mutex mu;                  // guards active, usage_error and stdout
+  std::set<pid_t> active;
+
+  auto worker = [&] {
+    while (!g_signal && !halt) {
+      const size_t i = next++;
+      if (i >= pending.size()) break;
+      const RunSpec& r = *pending[i];
+      std::error_code ec;
+      // Not finished, so anything here is left over from an attempt that was cut off.
+      fs::remove_all(run_dir(o.out, r), ec);
+      fs::remove(run_dir(o.out, r) + ".json", ec);
+      const auto argv = run_command(s, r, binary, run_dir(o.out, r));
+      const double started = now_s();
+      pid_t pid;
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (g_signal) break;  // checked under the lock: the main thread stops every pid in `active`
+        pid = child_start(argv, run_log(o.out, r));
+        active.insert(pid);
+      }
+      const ChildExit e = child_wait(pid, started);
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        active.erase(pid);
+      }
+      const bool has_metrics = fs::is_regular_file(run_dir(o.out, r) + "/metrics.json");
+      if (e.code != 0 && g_signal) {  // stopped by us: the run never happened
+        run_discard(o.out, r, pid);
+        ++discarded;
+        continue;
+      }
+      if (e.code == kExitUsage) {  // the run rejected its configuration before writing anything
+        std::string why = failure_line(read_text(run_log(o.out, r)));
+        if (why.rfind("sabench: error: ", 0) == 0) why = why.substr(16);
+        std::lock_guard<std::mutex> lock(mu);
+        halt = true;
+        if (out.usage_error.empty()) out.usage_error = "run " + r.id + " (" + shell_line(argv) + "): " + why;
+        continue;
+      }
+      nlohmann::json params = nlohmann::json::array();
+      for (const auto& a : r.params) params.push_back({a.key, a.value, value_display(a.value)});
+      nlohmann::json rec = {{"index", r.index}, {"id", r.id},     {"key", r.key},         {"params", params},
+                            {"seed", r.seed},   {"exit_code", e.code}, {"signal", e.signal}, {"wall_s", e.wall_s},
+                            {"host", host},     {"command", shell_line(argv)}};
+      std::string status = "ok", error;
+      if (e.code != 0) {
+        error = e.signal ? "killed by signal " + std::to_string(e.signal) + " (" + strsignal(e.signal) + ")"
+                         : "exit status " + std::to_string(e.code) + ": " + failure_line(read_text(run_log(o.out, r)));
+        // Exit 1 with a committed directory: the experiment ran and recorded why it stopped.
+        status = e.code == kExitRuntime && has_metrics ? "stopped" : "failed";
+      }
+      rec["status"] = status;
+      rec["error"] = error;
+      run_record_write(o.out, r, rec);
+      ++done;
+      if (status == "failed") ++failed;
+      if (status == "stopped") ++stopped;
+      std::lock_guard<std::mutex> lock(mu);
+      if (status != "ok") std::cerr << "sabench: run " << r.id << " " << status << ": " << error << " (log: " << run_log(o.out, r) << ")\n";
+    }
+    --workers_left;
+  };
+
+  Progress bar(static_cast<int>(pending.size()), o.shard.all() ? s.name : s.name + " " + o.shard.str());
+  std::vector<std::thread> threads;
+  for (int k = 0; k < jobs && !pending.empty(); ++k) threads.emplace_back(worker);
+  if (pending.empty()) workers_left = 0;
+  double stop_sent = -1;
+  while (workers_left > 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (g_signal) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (stop_sent < 0) {
+        for (pid_t p : active) child_stop(p);
+        stop_sent = now_s();
+      } else if (now_s() - stop_sent > 5) {
+        for (pid_t p : active) kill(-p, SIGKILL);  // a child that does not stop in 5 s
+      }
+    }
+    int running;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      running = static_cast<int>(active.size());
+    }
+    bar.update(done, failed, running);
+  }
+  for (auto& t : threads) t.join();
+  bar.update(done, failed, 0);
+  bar.finish();
+
+  out.ran = done - failed;
+  out.failed = failed;
+  out.stopped = stopped;
+  out.discarded = discarded;
+  out.signal = g_signal;
+  sweep_results_write(o.out);
+  out.wall_s = now_s() - t0;
+  return out;
+}
+
+}  // namespace sa

@@ -1,0 +1,42 @@
+#pragma once
+// Running a sweep: the runs of the shard that are not finished yet, --jobs at a time, each as a
+// child process (harness/run_process.hpp) writing its own directory atomically; then runs.csv and
+// summary.json. SIGINT/SIGTERM: the children are stopped, the runs in progress discarded (their
+// partial directories removed), the finished ones kept, and the caller is told how to resume.
+#include <string>
+
+#include "harness/shard.hpp"
+#include "harness/sweep_file.hpp"
+
+namespace sa {
+
+struct SweepOptions {
+  int jobs = 0;        // 0: the sweep file's jobs, else the number of cores
+  Shard shard;
+  std::string out;     // required
+  bool fresh = false;  // discard earlier results in out first
+  bool quiet = false;  // no per-run lines on stdout
+};
+
+struct SweepOutcome {
+  int total = 0;       // runs in the sweep
+  int in_shard = 0;    // runs of this shard
+  int skipped = 0;     // already finished before this invocation
+  int ran = 0;         // finished by this invocation
+  int stopped = 0;     // of those, experiments that stopped early (e.g. simulation fault)
+  int failed = 0;      // runs without a result (crash, exit status, runtime error)
+  int discarded = 0;   // runs in progress when a signal came
+  int signal = 0;      // SIGINT or SIGTERM if interrupted
+  std::string usage_error;  // a run rejected its configuration (exit 2): the sweep stopped
+  double wall_s = 0;
+};
+
+SweepOutcome sweep_run(const SweepFile& s, const SweepOptions& o);
+
+// The command that continues an interrupted sweep.
+std::string sweep_resume_command(const SweepFile& s, const SweepOptions& o);
+
+// True once SIGINT or SIGTERM arrived during a sweep (the reproduce command stops then).
+int sweep_signal_received();
+
+}  // namespace sa

@@ -1,0 +1,208 @@
+#!/usr/bin/env bash
+# Bad input and run-time faults through the real binary (issue 8). Each case checks the exit code
+# (2: usage, config, scene or input file; 1: run-time failure), that stderr has exactly one
+# "sabench: error:" line containing every expected fragment (the file and line or the key, the bad
+# value, what was expected), and, on exit 2, that nothing was written.
+# Usage: test_bad_input.sh path/to/sabench
+set -u
+sabench=$1
+here=$(cd "$(dirname "$0")" && pwd)
+scenes=$(cd "$here/../scenes" && pwd)
+data="$here/data"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+cases=0
+out="$tmp/out"  # every case writes here; it must not exist after an exit-2 case
+
+fail() {
+  echo "FAIL: $*"
+  failures=$((failures + 1))
+  return 1
+}
+
+# expect CODE FRAGMENT... -- command...
+expect() {
+  local code=$1 frags=() err rc f line
+  shift
+  while [ "$1" != "--" ]; do frags+=("$1"); shift; done
+  shift
+  cases=$((cases + 1))
+  rm -rf "$out"
+  err=$("$@" 2>&1 >/dev/null)
+  rc=$?
+  line=$(grep -F "sabench: error:" <<<"$err" || true)
+  [ -z "$line" ] && line=$(head -n1 <<<"$err")  # CLI11's usage errors: no prefix, then a hint line
+  if [ "$rc" -ne "$code" ]; then
+    fail "exit $rc, want $code: $*"$'\n'"  stderr: $err"
+    return
+  fi
+  if [ "$(grep -c . <<<"$line")" -ne 1 ]; then
+    fail "want one error line: $*"$'\n'"  stderr: $err"
+    return
+  fi
+  for f in "${frags[@]}"; do
+    if ! grep -qF -- "$f" <<<"$line"; then
+      fail "error lacks '$f': $*"$'\n'"  stderr: $err"
+      return
+    fi
+  done
+  if [ "$code" -eq 2 ] && [ -e "$out" ]; then
+    fail "exit 2 but $out was written: $*"
+    return
+  fi
+  echo "ok: [$code] ${frags[0]}"
+}
+
+# json FILE PYTHON-EXPR: the expression over the parsed file `m` must be true.
+json() {
+  python3 -c "import json,sys; m=json.load(open(sys.argv[1])); sys.exit(0 if ($2) else 1)" "$1" ||
+    fail "$1: not true: $2 ($(head -c 400 "$1" 2>/dev/null))"
+}
+
+# A short spraying job: 5 approach and 20 spraying cycles, no scene render.
+short=(--set operator.points=20 --set operator.rows=1 --set run.approach_cycles=5 --set render.enabled=false)
+spray=("$sabench" spray "${short[@]}")
+
+echo "--- config files"
+printf '[run]\nrepetitions = 2\n\n[tsak]\npsi = 0.3\n' >"$tmp/unknown.toml"
+printf '[run]\nrepetitions = "many"\n' >"$tmp/type.toml"
+printf '[task\npsi = 0.3\n' >"$tmp/syntax.toml"
+printf '[task]\npsi = 0.2\npsi = 0.3\n' >"$tmp/dup.toml"
+printf '# weights must not be negative\n[task.rho]\nlook_at = -1e-3\n' >"$tmp/negative.toml"
+printf '[task]\npsi = 0\n' >"$tmp/psi0.toml"
+printf '[task]\npsi = nan\n' >"$tmp/nan.toml"
+printf '[task]\n\npsi = -inf\n' >"$tmp/inf.toml"
+printf '[run]\nrepetitions = 0\n' >"$tmp/reps0.toml"
+printf '[render]\nenabled = "yes"\n' >"$tmp/bool.toml"
+printf 'scene = 3\n' >"$tmp/string.toml"
+printf '[task]\nomega = 1\n' >"$tmp/array.toml"
+printf '\xff\xfe[run]\n' >"$tmp/binary.toml"
+expect 2 "$tmp/unknown.toml:5: unknown key 'tsak.psi'" -- "${spray[@]}" --config "$tmp/unknown.toml" --out "$out"
+expect 2 "$tmp/type.toml:2: key 'run.repetitions'" "expected an integer, got string 'many'" -- "${spray[@]}" --config "$tmp/type.toml" --out "$out"
+expect 2 "$tmp/syntax.toml:1: TOML syntax error" "expected ']'" -- "${spray[@]}" --config "$tmp/syntax.toml" --out "$out"
+expect 2 "$tmp/dup.toml:3: TOML syntax error" "psi" -- "${spray[@]}" --config "$tmp/dup.toml" --out "$out"
+expect 2 "$tmp/negative.toml:3: key 'task.rho.look_at'" "value -0.001" "expected a non-negative number" -- "${spray[@]}" --config "$tmp/negative.toml" --out "$out"
+expect 2 "$tmp/psi0.toml:2: key 'task.psi'" "value 0 is out of range" "expected a finite number > 0" -- "${spray[@]}" --config "$tmp/psi0.toml" --out "$out"
+expect 2 "$tmp/nan.toml:2: key 'task.psi'" "value nan" "finite" -- "${spray[@]}" --config "$tmp/nan.toml" --out "$out"
+expect 2 "$tmp/inf.toml:3: key 'task.psi'" "value -inf" "finite" -- "${spray[@]}" --config "$tmp/inf.toml" --out "$out"
+expect 2 "$tmp/reps0.toml:2: key 'run.repetitions'" "value 0" ">= 1" -- "${spray[@]}" --config "$tmp/reps0.toml" --out "$out"
+expect 2 "$tmp/bool.toml:2: key 'render.enabled'" "expected true or false, got string 'yes'" -- "$sabench" spray --config "$tmp/bool.toml" --out "$out"
+expect 2 "$tmp/string.toml:1: key 'scene'" "expected a string, got integer 3" -- "$sabench" spray --config "$tmp/string.toml" --out "$out"
+expect 2 "$tmp/array.toml:2: key 'task.omega'" "expected an array of numbers, got integer 1" -- "${spray[@]}" --config "$tmp/array.toml" --out "$out"
+expect 2 "$tmp/binary.toml:1: TOML syntax error" -- "${spray[@]}" --config "$tmp/binary.toml" --out "$out"
+expect 2 "--config: File does not exist: $tmp/none.toml" -- "${spray[@]}" --config "$tmp/none.toml" --out "$out"
+
+echo "--- --set strings and flags"
+expect 2 "--set 'run.dt': expected key=value" -- "${spray[@]}" --set run.dt --out "$out"
+expect 2 "--set '=3': expected key=value" -- "${spray[@]}" --set =3 --out "$out"
+expect 2 "--set 'a..b=3': expected key=value" -- "${spray[@]}" --set a..b=3 --out "$out"
+expect 2 "--set 'scene=': the value is empty" -- "${spray[@]}" --set scene= --out "$out"
+expect 2 "--set task.nope=1: unknown key 'task.nope'" -- "${spray[@]}" --set task.nope=1 --out "$out"
+expect 2 "--set task.rho.look_at=-1: key 'task.rho.look_at'" "value -1" "non-negative" -- "${spray[@]}" --set task.rho.look_at=-1 --out "$out"
+expect 2 "--set task.psi=0: key 'task.psi'" "value 0 is out of range" -- "${spray[@]}" --set task.psi=0 --out "$out"
+expect 2 "--set task.psi=inf: key 'task.psi'" "value inf" -- "${spray[@]}" --set task.psi=inf --out "$out"
+expect 2 "--set run.repetitions=0: key 'run.repetitions'" "value 0" -- "${spray[@]}" --set run.repetitions=0 --out "$out"
+expect 2 "--set run.repetitions=1.5: key 'run.repetitions'" "expected an integer, got floating-point 1.5" -- "${spray[@]}" --set run.repetitions=1.5 --out "$out"
+expect 2 "--set run.dt=1e400: key 'run.dt'" "got string '1e400'" -- "${spray[@]}" --set run.dt=1e400 --out "$out"
+expect 2 "--set task.omega=[1,2]: key 'task.omega'" "expected an array of 3 numbers, got 2" -- "${spray[@]}" --set 'task.omega=[1,2]' --out "$out"
+expect 2 "--set task.psi.x=3: key 'task.psi'" "got table" -- "${spray[@]}" --set task.psi.x=3 --out "$out"
+expect 2 "--set solver.backend=snopt: key 'solver.backend'" "not one of: ipopt, slsqp" -- "${spray[@]}" --set solver.backend=snopt --out "$out"
+expect 2 "--set ipopt.nonsense=1: key 'ipopt.nonsense': not an Ipopt option" -- "${spray[@]}" --set ipopt.nonsense=1 --out "$out"
+expect 2 "key 'mode': value 'bogus' is not one of: direct, modulation, constraint" -- "${spray[@]}" --mode bogus --out "$out"
+expect 2 "--seed" "-1" -- "${spray[@]}" --seed -1 --out "$out"
+expect 2 "--seed" "abc" -- "${spray[@]}" --seed abc --out "$out"
+expect 2 "--out is required" -- "${spray[@]}"
+expect 2 "A subcommand is required" -- "$sabench"
+expect 2 "grasp.source = replay needs grasp.log" -- "$sabench" grasp --set grasp.source=replay --set grasp.render=false --out "$out"
+
+echo "--- scenes"
+cp "$scenes"/*.xml "$tmp/"
+sed -i 's/name="flange"/name="not_flange"/' "$tmp"/lwr4_*.xml
+expect 2 "scene 'no/such/scene.xml': no such file" -- "${spray[@]}" --set scene=no/such/scene.xml --out "$out"
+expect 2 "scene '$data/scenes/malformed.xml': not a valid MJCF model" "Line number=4" -- "${spray[@]}" --set "scene=\"$data/scenes/malformed.xml\"" --out "$out"
+expect 2 "scene '$data/scenes/bad_attribute.xml': not a valid MJCF model" "unrecognized attribute: 'colour'" -- "${spray[@]}" --set "scene=\"$data/scenes/bad_attribute.xml\"" --out "$out"
+expect 2 "scene '$tmp/spray.xml' has no site named 'flange'" -- "${spray[@]}" --set "scene=\"$tmp/spray.xml\"" --out "$out"
+expect 2 "scene '$scenes/grasp.xml' has no site named 'nozzle'" -- "${spray[@]}" --set scene=grasp --out "$out"
+expect 2 "scene '$scenes/spray.xml' has no objects" -- "$sabench" grasp --set grasp.scene=spray --set grasp.render=false --out "$out"
+expect 2 "scene '$data/scenes/arm6.xml' has no joint named 'lwr_a7'" "expected a 7-joint arm" -- "${spray[@]}" --set "scene=\"$data/scenes/arm6.xml\"" --out "$out"
+expect 2 "scene '$data/scenes/arm8.xml' has joint 'lwr_a8'" "expected a 7-joint arm" -- "${spray[@]}" --set "scene=\"$data/scenes/arm8.xml\"" --out "$out"
+expect 2 "scene '$data/scenes/arm_slide.xml': joint 'lwr_a4'" "expected a hinge joint with a range" -- "$sabench" render --scene "$data/scenes/arm_slide.xml" --out "$out"
+
+echo "--- operator logs (sabench grasp --log)"
+grasp=("$sabench" grasp --set grasp.render=false --set grasp.objects=1)
+: >"$tmp/empty.csv"
+printf 't,vx,vy,vz,grip\n' >"$tmp/header_only.csv"
+printf 'time,x,y,z,g\n0,0,0,0,0\n' >"$tmp/header.csv"
+printf 't,vx,vy,vz,grip\n0,0,0,0,0\n0.02,0,0,0\n' >"$tmp/short_row.csv"
+printf 't,vx,vy,vz,grip\n0,0,0,0,0\n0.02,fast,0,0,0\n' >"$tmp/word.csv"
+printf 't,vx,vy,vz,grip\n0,0,nan,0,0\n' >"$tmp/nan.csv"
+printf '# comment\nt,vx,vy,vz,grip\n0,0,0,-inf,0\n' >"$tmp/inf.csv"
+printf 't,vx,vy,vz,grip\n0.04,0,0,0,0\n0.02,0,0,0,0\n' >"$tmp/backwards.csv"
+printf 't,vx,vy,vz,grip\n0,0,0,0,2\n' >"$tmp/grip.csv"
+expect 2 "command log $tmp/empty.csv" "empty file" "expected the header 't,vx,vy,vz,grip'" -- "${grasp[@]}" --log "$tmp/empty.csv" --out "$out"
+expect 2 "command log $tmp/header_only.csv:1: no rows" -- "${grasp[@]}" --log "$tmp/header_only.csv" --out "$out"
+expect 2 "command log $tmp/header.csv:1: header 'time,x,y,z,g'" "expected 't,vx,vy,vz,grip'" -- "${grasp[@]}" --log "$tmp/header.csv" --out "$out"
+expect 2 "command log $tmp/short_row.csv:3: row '0.02,0,0,0'" "expected 5 comma-separated values" -- "${grasp[@]}" --log "$tmp/short_row.csv" --out "$out"
+expect 2 "command log $tmp/word.csv:3: vx 'fast': expected a number" -- "${grasp[@]}" --log "$tmp/word.csv" --out "$out"
+expect 2 "command log $tmp/nan.csv:2: vy 'nan': expected a finite number" -- "${grasp[@]}" --log "$tmp/nan.csv" --out "$out"
+expect 2 "command log $tmp/inf.csv:3: vz '-inf': expected a finite number" -- "${grasp[@]}" --log "$tmp/inf.csv" --out "$out"
+expect 2 "command log $tmp/backwards.csv:3: t 0.02 goes backwards" "expected non-decreasing times" -- "${grasp[@]}" --log "$tmp/backwards.csv" --out "$out"
+expect 2 "command log $tmp/grip.csv:2: grip '2': expected 0 (open) or 1 (closed)" -- "${grasp[@]}" --log "$tmp/grip.csv" --out "$out"
+printf 't,vx,vy,vz,grip\n0,0,0x10,0,0\n' >"$tmp/hex.csv"
+printf 't,vx,vy,vz,grip\n0,0,1e999,0,0\n' >"$tmp/huge.csv"
+expect 2 "command log $tmp/hex.csv:2: vy '0x10': expected a number" -- "${grasp[@]}" --log "$tmp/hex.csv" --out "$out"
+expect 2 "command log $tmp/huge.csv:2: vy '1e999': out of range: expected a finite number" -- "${grasp[@]}" --log "$tmp/huge.csv" --out "$out"
+# A subnormal, as command_log_format may write one, is a number (std::stod had refused it).
+printf 't,vx,vy,vz,grip\n0,4.9406564584124654e-324,0,0,0\n0.02,0,0,0,0\n' >"$tmp/subnormal.csv"
+"${grasp[@]}" --log "$tmp/subnormal.csv" --out "$tmp/subnormal" >/dev/null 2>&1 || fail "a log with a subnormal velocity was refused"
+cases=$((cases + 1))
+expect 2 "--log: File does not exist: $tmp/none.csv" -- "${grasp[@]}" --log "$tmp/none.csv" --out "$out"
+
+echo "--- output directories"
+: >"$tmp/a_file"
+expect 1 "--out '/proc/nope/x': cannot create directory" -- "${spray[@]}" --out /proc/nope/x
+expect 1 "--out '$tmp/a_file': exists and is not a directory" -- "${spray[@]}" --out "$tmp/a_file"
+expect 1 "--out '$tmp/a_file/sub': cannot create directory" -- "${spray[@]}" --out "$tmp/a_file/sub"
+# A complete result directory survives a run that fails, whether on bad input or while writing.
+mkdir -p "$tmp/complete"
+echo '{"complete": true}' >"$tmp/complete/metrics.json"
+expect 2 "key 'task.psi'" -- "${spray[@]}" --set task.psi=0 --out "$tmp/complete"
+# A file size limit makes the writes fail part-way (SIGXFSZ ignored: write() returns EFBIG).
+(trap '' XFSZ; ulimit -f 8; expect 1 "cannot write" -- "${spray[@]}" --out "$tmp/complete") || failures=$((failures + 1))
+cases=$((cases + 1))
+[ "$(cat "$tmp/complete/metrics.json")" = '{"complete": true}' ] || fail "a failed run changed $tmp/complete"
+[ "$(ls -A "$tmp/complete")" = "metrics.json" ] || fail "a failed run left files in $tmp/complete: $(ls -A "$tmp/complete")"
+ls -A "$tmp" | grep -q '\.partial-' && fail "a failed run left a partial directory: $(ls -A "$tmp")"
+
+echo "--- faults at run time"
+# Solver failures (iteration limit, time limit, infeasible constraints) are flagged and counted, the
+# command stays safe (clamped last iterate) and the job goes on to the end: exit 0.
+"${spray[@]}" --mode modulation --set solver.max_iter=1 --out "$tmp/max_iter" >/dev/null 2>&1 || fail "max_iter=1 run failed"
+json "$tmp/max_iter/metrics.json" "m['completed'] and m['cycles'] == 20 and m['solver']['failures'] == 20 and m['solver']['clamped'] == 20"
+grep -q ',max_iter,clamped,' "$tmp/max_iter/cycles.csv" || fail "cycles.csv does not flag max_iter cycles"
+"${spray[@]}" --mode direct --set solver.time_limit=1e-7 --out "$tmp/time_limit" >/dev/null 2>&1 || fail "time_limit run failed"
+json "$tmp/time_limit/metrics.json" "m['completed'] and m['solver']['failures'] == 20"
+grep -q ',time_limit,clamped,' "$tmp/time_limit/cycles.csv" || fail "cycles.csv does not flag time_limit cycles"
+# The operator's target inside the sprayed points: with a 30 cm avoidance radius every aim point is
+# forbidden a few cycles after it was sprayed, the constraint set becomes infeasible.
+"${spray[@]}" --mode constraint --set task.avoid_radius=0.3 --set operator.points=40 --out "$tmp/infeasible" >/dev/null 2>&1 ||
+  fail "infeasible constraint run failed"
+json "$tmp/infeasible/metrics.json" "m['completed'] and m['cycles'] == 40 and m['solver']['failures'] > 10"
+grep -q ',infeasible,clamped,' "$tmp/infeasible/cycles.csv" || fail "cycles.csv does not flag infeasible cycles"
+cases=$((cases + 3))
+
+# Simulation instability: stiff actuators without force limits, explicit Euler. The job stops, its
+# result says why ("completed": false, stop_reason), exit 1.
+mkdir -p "$tmp/unstable"
+cp "$scenes"/*.xml "$tmp/unstable/"
+sed -i 's/ forcerange="[^"]*"//; s/kp="[0-9]*"/kp="1e7"/' "$tmp/unstable/lwr4.xml"
+sed -i 's/integrator="implicit"/integrator="Euler"/' "$tmp/unstable/spray.xml" "$tmp/unstable/grasp.xml"
+grep -q 'integrator="Euler"' "$tmp/unstable/spray.xml" || fail "the unstable scene was not made (spray.xml changed?)"
+expect 1 "the job stopped: MuJoCo warning: bad qacc" "at cycle 0" -- "${spray[@]}" --set "scene=\"$tmp/unstable/spray.xml\"" --out "$tmp/unstable_spray"
+json "$tmp/unstable_spray/metrics.json" "m['completed'] is False and 'bad qacc' in m['stop_reason']"
+expect 1 "a trial stopped: simulation unstable: MuJoCo warning: bad qacc" -- "${grasp[@]}" --set "grasp.scene=\"$tmp/unstable/grasp.xml\"" --out "$tmp/unstable_grasp"
+json "$tmp/unstable_grasp/metrics.json" "m['completed'] == 0 and 'bad qacc' in m['per_trial'][0]['stop_reason']"
+
+echo "$cases cases, $failures failures"
+[ "$failures" -eq 0 ] || exit 1

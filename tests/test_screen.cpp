@@ -1,0 +1,116 @@
+// Constraint screening (core/avoid_screen.hpp): a point left out is satisfied everywhere in the
+// cycle's box (checked at random states and at the box corners), and the screened problem has the
+// full problem's solution with either backend.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/avoid_screen.hpp"
+#include "core/solver.hpp"
+#include "fixtures.hpp"
+
+namespace sa {
+namespace {
+
+// Points on the wall plane through p_t (the fixture's ring, plus n spread over 0.6 x 0.5 m, none
+// within `clear` of where the nozzle aims at x_t).
+History history_around(const SprayFixture& s, int n, uint32_t seed, double clear = 0) {
+  History h(0, 0.06);
+  for (const Vec3& p : s.points) h.add(p);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  ArmKin k = arm_kin_make(s.arm);
+  EffFrame f;
+  eff_frame_eval(s.arm, k, s.nozzle, s.x_t, f);
+  const Vec3 c = f.o + s.task->standoff.delta * f.axis();
+  while (h.size() < static_cast<int>(s.points.size()) + n) {
+    const Vec3 e = c + 0.6 * u(rng) * f.R.col(0) + 0.5 * u(rng) * f.R.col(1);
+    if ((e - c).norm() >= clear) h.add(e);
+  }
+  return h;
+}
+
+double axis_distance(const EffFrame& f, const Vec3& e) {
+  const Vec3 pe = f.R.transpose() * (e - f.o);
+  return std::hypot(pe.x(), pe.y());
+}
+
+TEST(AvoidScreen, LeftOutPointsAreSatisfiedEverywhereInTheBox) {
+  SprayFixture s(Mode::Constraint);
+  const History h = history_around(s, 2000, 3);
+  const double r = s.task->avoid.r;
+  AvoidScreen screen(s.arm, s.nozzle);
+  ArmKin k = arm_kin_make(s.arm);
+  EffFrame f;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(0, 1);
+  int left_out_total = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    // A state near home, its cycle box as the problem builds it.
+    Vec7 x_t = s.x_t;
+    for (int i = 0; i < kArmDof; ++i) x_t[i] += 0.2 * (u(rng) - 0.5);
+    Problem& p = s.task->problem;
+    p.set_bounds(x_t, 0.02);
+    const auto kept = screen.select(h, r, x_t, p.lo(), p.hi());
+    std::vector<bool> is_kept(h.size(), false);
+    for (const Vec3& e : kept)
+      for (int i = 0; i < h.size(); ++i)
+        if (h.points()[i] == e) is_kept[i] = true;
+    int left_out = 0;
+    for (int i = 0; i < h.size(); ++i) left_out += !is_kept[i];
+    left_out_total += left_out;
+    // Random states and the corners of the box: no left-out point within r of the axis.
+    for (int sample = 0; sample < 300; ++sample) {
+      Vec7 x;
+      for (int i = 0; i < kArmDof; ++i)
+        x[i] = sample < 128 ? ((sample >> i) & 1 ? p.hi()[i] : p.lo()[i]) : p.lo()[i] + u(rng) * (p.hi()[i] - p.lo()[i]);
+      eff_frame_eval(s.arm, k, s.nozzle, x, f);
+      for (int i = 0; i < h.size(); ++i)
+        if (!is_kept[i]) {
+          ASSERT_GE(axis_distance(f, h.points()[i]), r) << "trial " << trial << " point " << i;
+        }
+    }
+  }
+  // The test means something only if screening drops points.
+  EXPECT_GT(left_out_total, 20 * 300);
+}
+
+TEST(AvoidScreen, GivesTheFullSetsSolution) {
+  for (const char* backend : {"ipopt", "slsqp"}) {
+    SprayFixture s(Mode::Constraint);
+    // Spread points cover the whole wall at 3 cm radius beyond a few hundred (no feasible aim point
+    // is left): 300, none within 8 cm of the aim point, so the ring of the fixture stays the
+    // active set.
+    const History h = history_around(s, 300, 5, 0.08);
+    Problem& p = s.task->problem;
+    Config c;
+    c.set(std::string("solver.backend=\"") + backend + "\"");
+    // The full set is not real-time, nor the point here.
+    c.set("solver.time_limit=10");
+    c.set("solver.max_iter=1000");
+    auto full_solver = solver_make(c), screened_solver = solver_make(c);
+    s.task->avoid.points = h.points();
+    Vec7 x_full = s.x_t;
+    const SolveStats full = full_solver->solve(p, x_full);
+    AvoidScreen screen(s.arm, s.nozzle);
+    p.set_bounds(s.x_t, 0.02);
+    s.task->avoid.points = screen.select(h, s.task->avoid.r, s.x_t, p.lo(), p.hi());
+    const int rows = static_cast<int>(s.task->avoid.points.size());
+    Vec7 x_screened = s.x_t;
+    const SolveStats screened = screened_solver->solve(p, x_screened);
+    ASSERT_TRUE(full.ok) << backend << " " << full.status;
+    ASSERT_TRUE(screened.ok) << backend << " " << screened.status;
+    EXPECT_LT(rows, h.size()) << backend;  // measured: 210 of 312 (the box lets the axis sweep most of the wall)
+    EXPECT_LT((x_full - x_screened).cwiseAbs().maxCoeff(), 1e-6) << backend;
+    // Every point of the full set holds at the screened solution.
+    s.task->avoid.points = h.points();
+    p.prepare();
+    p.eval(x_screened);
+    EXPECT_LE(p.violation(), 1e-6) << backend;
+    std::printf("[ %s ] %d of %d rows, iterations full %d screened %d, max|dx| %.2e\n", backend, rows, h.size(),
+                full.iterations, screened.iterations, (x_full - x_screened).cwiseAbs().maxCoeff());
+  }
+}
+
+}  // namespace
+}  // namespace sa

@@ -1,0 +1,181 @@
+// Sweep files, their expansion into runs, shards and the results table, without running anything
+// (the runs themselves go through the real binary: tests/test_sweep_cli.sh).
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "harness/shard.hpp"
+#include "harness/sweep_file.hpp"
+#include "harness/sweep_plan.hpp"
+#include "harness/sweep_results.hpp"
+#include "util/error.hpp"
+
+namespace sa {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string write_sweep(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "sabench_test_sweep";
+  fs::create_directories(dir);
+  const std::string path = (dir / (name + ".toml")).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The InputError message of loading `text`, or "" if it loads.
+std::string load_error(const std::string& text, bool quick = false) {
+  try {
+    sweep_file_load(write_sweep("bad", text), quick);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kGood = R"(
+experiment = "spray"
+description = "test"
+repetitions = 2
+seed = 7
+[base]
+"render.enabled" = false
+operator = { points = 20 }
+[grid]
+mode = ["direct", "modulation"]
+scene = ["spray", "spray_curved"]
+[[cases]]
+"modulation.eval" = "direct"
+[[cases]]
+"modulation.eval" = "fast"
+[quick]
+repetitions = 1
+base = { "operator.rows" = 1 }
+)";
+
+TEST(SweepFile, ExpandsCasesGridAndSeedsInOrder) {
+  const SweepFile s = sweep_file_load(write_sweep("good", kGood));
+  EXPECT_EQ(s.name, "good");
+  EXPECT_EQ(s.experiment, "spray");
+  ASSERT_EQ(s.base.size(), 2u);
+  EXPECT_EQ(s.base[0].set(), "operator.points=20");  // TOML tables are kept in key order
+  EXPECT_EQ(s.base[1].set(), "render.enabled=false");
+  const auto runs = sweep_runs(s);
+  ASSERT_EQ(runs.size(), 2u * 2 * 2 * 2);
+  EXPECT_EQ(runs[0].id, "0000");
+  EXPECT_EQ(runs[15].id, "0015");
+  // Case slowest, then grid (last key fastest), then seed.
+  EXPECT_EQ(runs[0].params[0].set(), "modulation.eval=\"direct\"");
+  EXPECT_EQ(runs[0].params[1].set(), "mode=\"direct\"");
+  EXPECT_EQ(runs[0].params[2].set(), "scene=\"spray\"");
+  EXPECT_EQ(runs[0].seed, 7u);
+  EXPECT_EQ(runs[1].seed, 8u);
+  EXPECT_EQ(runs[2].params[2].set(), "scene=\"spray_curved\"");
+  EXPECT_EQ(runs[4].params[1].set(), "mode=\"modulation\"");
+  EXPECT_EQ(runs[8].params[0].set(), "modulation.eval=\"fast\"");
+  std::set<std::string> keys;
+  for (const auto& r : runs) keys.insert(r.key);
+  EXPECT_EQ(keys.size(), runs.size());
+
+  const auto argv = run_command(s, runs[3], "/bin/sabench", "/tmp/x");
+  const std::vector<std::string> want{"/bin/sabench", "spray", "--set", "operator.points=20", "--set",
+                                      "render.enabled=false", "--set", "modulation.eval=\"direct\"", "--set",
+                                      "mode=\"direct\"", "--set", "scene=\"spray_curved\"", "--seed", "8", "--out", "/tmp/x"};
+  EXPECT_EQ(argv, want);
+  EXPECT_EQ(shell_line({"a", "mode=\"x\"", "it's"}), "a 'mode=\"x\"' 'it'\\''s'");
+}
+
+TEST(SweepFile, HashFollowsTheDefinitionAndQuickIsAnotherSweep) {
+  const SweepFile a = sweep_file_load(write_sweep("h1", kGood));
+  const SweepFile b = sweep_file_load(write_sweep("h2", std::string(kGood) + "\n# a comment changes nothing\n"));
+  EXPECT_EQ(a.hash, b.hash);
+  std::string changed = kGood;
+  changed.replace(changed.find("points = 20"), 11, "points = 21");
+  EXPECT_NE(sweep_file_load(write_sweep("h3", changed)).hash, a.hash);
+  const SweepFile q = sweep_file_load(write_sweep("h1", kGood), /*quick=*/true);
+  EXPECT_NE(q.hash, a.hash);
+  EXPECT_EQ(q.seeds.size(), 1u);
+  EXPECT_EQ(q.base.size(), 3u);  // operator.points, operator.rows, render.enabled
+  EXPECT_EQ(sweep_runs(q).size(), 8u);
+}
+
+TEST(SweepFile, SeedsAndGraspTrials) {
+  const SweepFile s = sweep_file_load(write_sweep("g", "experiment = \"grasp\"\nseeds = [3, 9]\ntrials = 5\njobs = 2\n"));
+  EXPECT_EQ(s.seeds, (std::vector<std::uint64_t>{3, 9}));
+  EXPECT_EQ(s.trials, 5);
+  EXPECT_EQ(s.jobs, 2);
+  const auto runs = sweep_runs(s);
+  ASSERT_EQ(runs.size(), 2u);  // no grid, no cases: one setting
+  const auto argv = run_command(s, runs[1], "sabench", "out");
+  EXPECT_EQ(argv[1], "grasp");
+  EXPECT_EQ(argv[2], "--trials");
+  EXPECT_EQ(argv[3], "5");
+}
+
+TEST(SweepFile, ErrorsNameFileLineAndKey) {
+  std::string e = load_error("experiment = \"spray\"\nrepetitons = 3\n");
+  EXPECT_NE(e.find("bad.toml:2: key 'repetitons': unknown key"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\n[grid]\nmode = []\n");
+  EXPECT_NE(e.find(":3: key 'grid.mode': the list is empty"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\n[grid]\n");
+  EXPECT_NE(e.find("key 'grid': the grid is empty"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\nrepetitions = 0\n");
+  EXPECT_NE(e.find(":2: key 'repetitions': value 0 is out of range"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\nrepetitions = 2\nseeds = [1]\n");
+  EXPECT_NE(e.find("either seeds"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\nseeds = [1, 1]\n");
+  EXPECT_NE(e.find("listed twice"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\ntrials = 5\n");
+  EXPECT_NE(e.find("only the grasp experiment has trials"), std::string::npos) << e;
+  e = load_error("experiment = \"paint\"\n");
+  EXPECT_NE(e.find("value 'paint' is not one of: spray, grasp"), std::string::npos) << e;
+  e = load_error("description = \"x\"\n");
+  EXPECT_NE(e.find("missing required key 'experiment'"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\n[grid]\nmode = \"direct\"\n");
+  EXPECT_NE(e.find("key 'grid.mode': expected a list"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\n[grid]\nmode = [\"direct\", \"direct\"]\n");
+  EXPECT_NE(e.find("listed twice"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\n[grid]\nmode = [\"direct\"]\n[[cases]]\nmode = \"modulation\"\n");
+  EXPECT_NE(e.find("in both [grid] and [[cases]]"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\nconfig = \"nope.toml\"\n");
+  EXPECT_NE(e.find("key 'config': no such file"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\n[quick]\nexperimnt = \"grasp\"\n", true);
+  EXPECT_NE(e.find("key 'quick.experimnt': unknown key"), std::string::npos) << e;
+  e = load_error("experiment = \"spray\"\nrepetitions = [\n");
+  EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
+  EXPECT_EQ(load_error(kGood), "");
+}
+
+TEST(Shard, ParsesIOverNAndPartitionsTheRuns) {
+  const Shard s = shard_parse("2/3");
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 3);
+  for (const char* bad : {"0/2", "3/2", "1/0", "a/b", "1", "1/2/3", "-1/2", " 1/2", "1/", "/2", ""}) {
+    try {
+      shard_parse(bad);
+      ADD_FAILURE() << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--shard '" + std::string(bad) + "': expected I/N"), std::string::npos);
+    }
+  }
+  // Every run in exactly one shard, for several N.
+  for (int n = 1; n <= 5; ++n)
+    for (int run = 0; run < 23; ++run) {
+      int owners = 0;
+      for (int i = 1; i <= n; ++i) owners += Shard{i, n}.has(run);
+      EXPECT_EQ(owners, 1);
+    }
+}
+
+TEST(SweepResults, TimingColumns) {
+  for (const char* t : {"wall_s", "run_time_s", "solver.setup_s_median", "solver.solve_s_max", "solve_s.mean",
+                        "timing.setup_mean_variance"})
+    EXPECT_TRUE(is_timing_column(t)) << t;
+  for (const char* m : {"coverage.coverage", "completion_time_s.mean", "solver.iterations_mean", "timing.iterations_std"})
+    EXPECT_FALSE(is_timing_column(m)) << m;
+}
+
+}  // namespace
+}  // namespace sa
