@@ -37,5 +37,4 @@ set_tests_properties(sweep_cli PROPERTIES TIMEOUT 300)
 # Timing ratios (cycle time in kinematics+Jacobian evaluations, screened against full, g_A growth)
 # measured in one run against results/baseline/timing.json, with a generous factor: never an
 # absolute wall time. Serial, so the other tests do not share its cores.
-add_test(NAME timing_ratios COMMAND $<TARGET_FILE:sabench-ratios> --check ${PROJECT_SOURCE_DIR}/results/baseline/timing.json --factor 3)
-set_tests_properties(timing_ratios PROPERTIES RUN_SERIAL TRUE)
+# The timing-ratio check runs after ctest, alone: scripts/check-timing (called by scripts/test).
