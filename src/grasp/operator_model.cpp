@@ -116,6 +116,19 @@ void OperatorModel::to_stick(const Vec3& v, OperatorCommand& c) {
   }
 }
 
+// A failed grasp, a drop on the way or a miss of the bin: open and go for the object again, or
+// give up on it after max_attempts.
+void OperatorModel::retry_or_next(const OperatorView& view) {
+  ++failures_;
+  grip_ = false;
+  if (attempts_ >= p_.max_attempts)
+    next_object(view);
+  else {
+    phase_ = Phase::Approach;
+    phase_t0_ = view.t;
+  }
+}
+
 OperatorCommand OperatorModel::step(const OperatorView& view) {
   const Vec3 tcp = view.tcp + p_.sigma_look * Vec3(n01_(rng_), n01_(rng_), n01_(rng_));
   const double clearance = std::max(0.0, view.clearance + p_.sigma_look * n01_(rng_));
@@ -170,12 +183,7 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
           enter(Phase::Carry);
           drop_ = drop_point(view);
         } else {  // it did not come along: open and try again, or give up on it
-          ++failures_;
-          grip_ = false;
-          if (attempts_ >= p_.max_attempts)
-            next_object(view);
-          else
-            enter(Phase::Approach);
+          retry_or_next(view);
         }
       }
       break;
@@ -186,12 +194,7 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
       v = velocity_to(tcp, goal, clearance);
       if (clearance < p_.c_climb) v.z() = std::max(v.z(), p_.v_max * (1 - clearance / p_.c_climb));
       if (perceived_object(view, target_).z() < tcp.z() - 0.1) {  // dropped on the way
-        ++failures_;
-        grip_ = false;
-        if (attempts_ >= p_.max_attempts)
-          next_object(view);
-        else
-          enter(Phase::Approach);
+        retry_or_next(view);
       } else if ((goal - tcp).norm() < p_.tol_coarse) {
         enter(Phase::Release);
       }
@@ -202,11 +205,7 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
       if (t - phase_t0_ >= p_.open_time && view.placed[target_]) {
         next_object(view);
       } else if (t - phase_t0_ >= p_.open_time + 1.5) {  // it missed the bin: go and get it again
-        ++failures_;
-        if (attempts_ >= p_.max_attempts)
-          next_object(view);
-        else
-          enter(Phase::Approach);
+        retry_or_next(view);
       }
       break;
     case Phase::Done:

@@ -94,6 +94,7 @@ class OperatorModel {
   Vec3 perceived_object(const OperatorView& v, int k);
   Vec3 velocity_to(const Vec3& from, const Vec3& goal, double clearance) const;
   void next_object(const OperatorView& v);
+  void retry_or_next(const OperatorView& v);
   void to_stick(const Vec3& v, OperatorCommand& c);
   Vec3 drop_point(const OperatorView& v);
 
