@@ -3,7 +3,7 @@ add_library(sabench_bench_common STATIC bench_scene.cpp cycle_loop.cpp)
 target_compile_options(sabench_bench_common PRIVATE ${SABENCH_WARNINGS})
 target_link_libraries(sabench_bench_common PUBLIC sabench_lib)
 
-add_executable(sabench-microbench bench_main.cpp bench_kinematics.cpp bench_cycle.cpp bench_ga.cpp)
+add_executable(sabench-microbench bench_main.cpp bench_kinematics.cpp bench_terms.cpp bench_cycle.cpp bench_ga.cpp)
 target_compile_options(sabench-microbench PRIVATE ${SABENCH_WARNINGS})
 target_link_libraries(sabench-microbench PRIVATE sabench_bench_common benchmark::benchmark)
 set_target_properties(sabench-microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
