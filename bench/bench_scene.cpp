@@ -5,11 +5,7 @@
 
 namespace sa {
 
-BenchScene::BenchScene() {
-  DataPtr d = data_make(m.get());
-  scene_reset(m.get(), d.get(), "home");
-  home = arm_q(arm, d.get());
-}
+BenchScene::BenchScene() : home(arm_home(m.get(), arm)) {}
 
 BenchScene& bench_scene() {
   static BenchScene s;

@@ -11,19 +11,13 @@
 
 namespace sa {
 
-inline Vec7 home_q(const mjModel* m, const Arm& arm) {
-  DataPtr d = data_make(m);
-  scene_reset(m, d.get(), "home");
-  return arm_q(arm, d.get());
-}
-
 // A spraying cycle at the home posture: the target p_t moved 4 cm sideways on the wall from where
 // the nozzle looks, history points around p_t.
 struct SprayFixture {
   ModelPtr m = scene_load("spray");
   Arm arm = arm_make(m.get());
   int nozzle = scene_id(m.get(), mjOBJ_SITE, "nozzle");
-  Vec7 x_t = home_q(m.get(), arm);
+  Vec7 x_t = arm_home(m.get(), arm);
   std::vector<Vec3> points;
   Config cfg;
   std::unique_ptr<SprayTask> task;
@@ -57,7 +51,7 @@ struct GraspFixture {
   ModelPtr m = scene_load("grasp");
   Arm arm = arm_make(m.get());
   int tcp = scene_id(m.get(), mjOBJ_SITE, "tcp");
-  Vec7 x_t = home_q(m.get(), arm);
+  Vec7 x_t = arm_home(m.get(), arm);
   Config cfg;
   std::unique_ptr<GraspTask> task;
 

@@ -100,7 +100,7 @@ TEST(Problem, IpoptDerivativeCheckerOnGraspProblem) {
   ModelPtr m = scene_load("grasp");
   const Arm arm = arm_make(m.get());
   const int tcp = scene_id(m.get(), mjOBJ_SITE, "tcp");
-  const Vec7 x_t = home_q(m.get(), arm);
+  const Vec7 x_t = arm_home(m.get(), arm);
   Config cfg;
   GraspTask task(arm, tcp, x_t, cfg);
   ArmKin k = arm_kin_make(arm);

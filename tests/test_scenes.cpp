@@ -18,20 +18,7 @@ namespace {
 
 const char* const kScenes[] = {"grasp", "spray", "spray_curved"};
 
-Vec7 home_q(const mjModel* m, const Arm& arm) {
-  const int k = scene_id(m, mjOBJ_KEY, "home");
-  Vec7 q;
-  for (int i = 0; i < kArmDof; ++i) q[i] = m->key_qpos[k * m->nq + arm.qpos_adr[i]];
-  return q;
-}
-
-bool all_finite(const mjModel* m, const mjData* d) {
-  for (int i = 0; i < m->nq; ++i)
-    if (!std::isfinite(d->qpos[i])) return false;
-  for (int i = 0; i < m->nv; ++i)
-    if (!std::isfinite(d->qvel[i])) return false;
-  return true;
-}
+bool all_finite(const mjModel* m, const mjData* d) { return scene_nonfinite(m, d).empty(); }
 
 class Scene : public ::testing::TestWithParam<const char*> {};
 
@@ -49,7 +36,7 @@ TEST_P(Scene, LoadsWithArmKeyframeCameraAndBuffer) {
   EXPECT_DOUBLE_EQ(m->opt.timestep, 0.002);
   EXPECT_EQ(m->opt.integrator, mjINT_IMPLICIT);
   // Home is inside the joint limits with some margin.
-  const Vec7 q = home_q(m.get(), arm);
+  const Vec7 q = arm_home(m.get(), arm);
   for (int i = 0; i < kArmDof; ++i) {
     EXPECT_GT(q[i], arm.q_min[i] + 0.2) << arm_joint_name(i);
     EXPECT_LT(q[i], arm.q_max[i] - 0.2) << arm_joint_name(i);
@@ -62,7 +49,7 @@ TEST_P(Scene, HoldsHomePosture) {
   DataPtr d = data_make(m.get());
   const Arm arm = arm_make(m.get());
   scene_reset(m.get(), d.get());
-  const Vec7 q_home = home_q(m.get(), arm);
+  const Vec7 q_home = arm_home(m.get(), arm);
   double worst = 0;
   for (int step = 0; step < 1000; ++step) {
     actuate_arm(arm, d.get(), q_home, Vec7::Zero());
@@ -90,7 +77,7 @@ Tracking track(const char* scene, bool first_order_hold) {
   DataPtr d = data_make(m.get());
   const Arm arm = arm_make(m.get());
   scene_reset(m.get(), d.get());
-  const Vec7 q_home = home_q(m.get(), arm);
+  const Vec7 q_home = arm_home(m.get(), arm);
   Vec7 amp, w;
   amp << 0.3, 0.2, 0.3, -0.25, 0.3, 0.3, 0.3;
   w << 3.14, 2.5, 3.0, 2.8, 3.14, 2.9, 3.1;
@@ -275,7 +262,7 @@ TEST(GraspScene, ObjectsRestStillOnTheTable) {
   DataPtr d = data_make(m.get());
   const Arm arm = arm_make(m.get());
   scene_reset(m.get(), d.get());
-  const Vec7 q_home = home_q(m.get(), arm);
+  const Vec7 q_home = arm_home(m.get(), arm);
   const std::vector<int> objs = object_bodies(m.get());
   std::vector<Vec3> start;
   for (int b : objs) start.emplace_back(Eigen::Map<const Vec3>(d->xpos + 3 * b));
@@ -299,7 +286,7 @@ TEST(GraspScene, OneActuatorClosesAllFingers) {
   DataPtr d = data_make(m.get());
   const Arm arm = arm_make(m.get());
   scene_reset(m.get(), d.get());
-  const Vec7 q_home = home_q(m.get(), arm);
+  const Vec7 q_home = arm_home(m.get(), arm);
   d->ctrl[scene_id(m.get(), mjOBJ_ACTUATOR, "gripper")] = 0.6;
   for (int step = 0; step < 500; ++step) {
     actuate_arm(arm, d.get(), q_home, Vec7::Zero());

@@ -25,13 +25,6 @@ constexpr unsigned kTableBit = 1u << 29;
 constexpr unsigned kObstacleBit = 1u << 30;
 constexpr unsigned kObjectBits = (1u << 29) - 1;
 
-bool state_finite(const mjModel* m, const mjData* d) {
-  for (int i = 0; i < m->nq; ++i)
-    if (!std::isfinite(d->qpos[i])) return false;
-  for (int i = 0; i < m->nv; ++i)
-    if (!std::isfinite(d->qvel[i])) return false;
-  return true;
-}
 
 }  // namespace
 
@@ -121,8 +114,7 @@ std::string cycle_csv(const std::vector<CycleRow>& rows, bool timing) {
 
 GraspEnv::GraspEnv(const GraspOptions& o, Config& c)
     : o_(o), m_(scene_load(o.scene)), scene_(grasp_scene_make(m_.get())), arm_(arm_make(m_.get())) {
-  const int k = scene_id(m_.get(), mjOBJ_KEY, "home");
-  for (int i = 0; i < kArmDof; ++i) home_[i] = m_->key_qpos[k * m_->nq + arm_.qpos_adr[i]];
+  home_ = arm_home(m_.get(), arm_);
   task_ = std::make_unique<GraspTask>(arm_, scene_.tcp_site, home_, c);
   solver_ = solver_make(c);
   const std::vector<int> all = object_order(scene_, o.order);
@@ -320,7 +312,7 @@ bool GraspTrial::step() {
     actuate_arm(arm, d_.get(), x_t + qd * ((i + 1) * m->opt.timestep), qd);
     mj_step(m, d_.get());
     mask |= scan_contacts(exempt, held);
-    if (!state_finite(m, d_.get()))
+    if (!scene_nonfinite(m, d_.get()).empty())
       unstable = "simulation unstable: non-finite state at t = " + std::to_string(d_->time) + " s";
     else if (const std::string w = scene_warning(d_.get()); !w.empty())
       unstable = "simulation unstable: " + w + " in the cycle at t = " + std::to_string(t) + " s";  // d_ was reset

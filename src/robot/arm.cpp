@@ -58,6 +58,13 @@ Vec7 arm_q(const Arm& arm, const mjData* d) {
   return q;
 }
 
+Vec7 arm_home(const mjModel* m, const Arm& arm) {
+  const int k = scene_id(m, mjOBJ_KEY, "home");
+  Vec7 q;
+  for (int i = 0; i < kArmDof; ++i) q[i] = m->key_qpos[k * m->nq + arm.qpos_adr[i]];
+  return q;
+}
+
 void arm_set_q(const Arm& arm, mjData* d, const Vec7& q) {
   for (int i = 0; i < kArmDof; ++i) d->qpos[arm.qpos_adr[i]] = q[i];
 }

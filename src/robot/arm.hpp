@@ -50,6 +50,8 @@ ArmKin arm_kin_make(const Arm& arm);
 
 // Arm joint positions from / into a full qpos vector.
 Vec7 arm_q(const Arm& arm, const mjData* d);
+// The arm joints of the scene's keyframe "home" (InputError naming the scene if it has none).
+Vec7 arm_home(const mjModel* m, const Arm& arm);
 void arm_set_q(const Arm& arm, mjData* d, const Vec7& q);
 
 // Sets the arm joints to q (other joints keep their values in k.d) and runs mj_kinematics and

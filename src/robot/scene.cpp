@@ -110,4 +110,12 @@ std::string scene_warning(const mjData* d) {
   return {};
 }
 
+std::string scene_nonfinite(const mjModel* m, const mjData* d) {
+  for (int i = 0; i < m->nq; ++i)
+    if (!std::isfinite(d->qpos[i])) return "simulation state is not finite (qpos)";
+  for (int i = 0; i < m->nv; ++i)
+    if (!std::isfinite(d->qvel[i])) return "simulation state is not finite (qvel)";
+  return {};
+}
+
 }  // namespace sa

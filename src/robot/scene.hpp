@@ -42,4 +42,7 @@ void scene_reset(const mjModel* m, mjData* d, const std::string& key = "home");
 // failing (bad qacc, contact buffer full, ...): a run must treat them as instability.
 std::string scene_warning(const mjData* d);
 
+// Empty if qpos and qvel are finite, else what is not. MuJoCo does not always warn first.
+std::string scene_nonfinite(const mjModel* m, const mjData* d);
+
 }  // namespace sa

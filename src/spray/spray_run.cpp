@@ -78,14 +78,6 @@ bool sprayed_point(const SprayJob& job, const mjData* d, const Vec3& o, const Ve
   return false;
 }
 
-std::string nonfinite_state(const mjModel* m, const mjData* d) {
-  for (int i = 0; i < m->nq; ++i)
-    if (!std::isfinite(d->qpos[i])) return "simulation state is not finite (qpos)";
-  for (int i = 0; i < m->nv; ++i)
-    if (!std::isfinite(d->qvel[i])) return "simulation state is not finite (qvel)";
-  return {};
-}
-
 JobResult run_job(const SprayJob& job, Config& c, std::uint64_t seed) {
   const mjModel* m = job.m.get();
   JobResult res;
@@ -171,7 +163,7 @@ JobResult run_job(const SprayJob& job, Config& c, std::uint64_t seed) {
       res.deposition->deposit(o1, a1, job.dt);
       res.rows.push_back(row);
     }
-    if (res.stop_reason = scene_warning(d); res.stop_reason.empty()) res.stop_reason = nonfinite_state(m, d);
+    if (res.stop_reason = scene_warning(d); res.stop_reason.empty()) res.stop_reason = scene_nonfinite(m, d);
     if (!res.stop_reason.empty()) {
       char at[64];
       std::snprintf(at, sizeof(at), " at cycle %d (t = %.2f s)", k, (k + 1) * job.dt);
@@ -208,10 +200,7 @@ SprayJob read_job(Config& c, Mode mode) {
   job.arm = arm_make(job.m.get());
   job.nozzle = scene_id(job.m.get(), mjOBJ_SITE, "nozzle");
   job.wall = wall_from_model(job.m.get());
-  DataPtr d = data_make(job.m.get());
-  scene_id(job.m.get(), mjOBJ_KEY, "home");
-  scene_reset(job.m.get(), d.get(), "home");
-  job.home = arm_q(job.arm, d.get());
+  job.home = arm_home(job.m.get(), job.arm);
   job.standoff = spray_standoff(job.m.get());
 
   job.dt = c.get("run.dt", 0.02, Range{1e-3, 1.0});
