@@ -1,7 +1,7 @@
 // BM_Cycle/<mode>/<backend>/<screening>/<points>: one spraying control cycle, setup + solve
 // (bench/cycle_loop.hpp). mode 0 direct, 1 modulation, 2 constraint; backend 0 Ipopt, 1 SLSQP;
-// screening 1 = task.avoid_screening reachable, 0 = full (the paper's form; only the constraint
-// mode has the rows). Counters: setup_us, solve_us (wall, per cycle), cycle_us (thread CPU per
+// screening (task.avoid_screening; only the constraint mode has the rows) 2 = working_set, 1 =
+// reachable, 0 = full (the paper's form). Counters: setup_us, solve_us (wall, per cycle), cycle_us (thread CPU per
 // cycle: the load of the shared cores does not enter), iterations, rows (constraint rows), failed
 // (share of cycles not converged) and kin_evals, cycle_us in kinematics + Jacobian evaluations
 // (thread CPU too) measured in the same process.
@@ -17,7 +17,8 @@ void BM_Cycle(benchmark::State& state) {
   CycleLoopOptions o;
   o.mode = static_cast<Mode>(state.range(0));
   o.backend = state.range(1) ? "slsqp" : "ipopt";
-  o.screening = state.range(2) != 0;
+  static const char* const screenings[] = {"full", "reachable", "working_set"};
+  o.screening = screenings[state.range(2)];
   o.points = static_cast<int>(state.range(3));
   const double kin = kinematics_jacobian_s();
   CycleLoop loop(o);
@@ -31,18 +32,19 @@ void BM_Cycle(benchmark::State& state) {
   state.counters["rows"] = loop.rows / n;
   state.counters["failed"] = loop.failures / n;
   state.counters["kin_evals"] = cycle_s / kin;
-  state.SetLabel(std::string(mode_name(o.mode)) + "/" + o.backend + (o.mode == Mode::Constraint ? (o.screening ? "/screened" : "/full") : ""));
+  state.SetLabel(std::string(mode_name(o.mode)) + "/" + o.backend + (o.mode == Mode::Constraint ? "/" + o.screening : ""));
 }
 
-// Every mode and backend at 0 .. 10^5 points; the constraint mode also without screening, and only
+// Every mode and backend at 0 .. 10^5 points; the constraint mode also with the reachable screening
+// alone and without screening, those only
 // up to 10^4: at 10^5 rows one Ipopt solve (analysis and one factorisation) takes seconds, far past
 // the 20 ms budget, and in this benchmark's band of points screening keeps most of them.
 void cycle_args(benchmark::internal::Benchmark* b) {
   for (int backend : {0, 1})
     for (int mode : {0, 1, 2})
-      for (int screening : mode == 2 ? std::vector<int>{1, 0} : std::vector<int>{1})
+      for (int screening : mode == 2 ? std::vector<int>{2, 1, 0} : std::vector<int>{2})
         for (int points : {0, 100, 469, 1000, 10000, 100000})
-          if (mode != 2 || points <= 10000) b->Args({mode, backend, screening, points});
+          if (mode != 2 || points <= 10000 || screening == 2) b->Args({mode, backend, screening, points});
 }
 BENCHMARK(BM_Cycle)->Apply(cycle_args)->Unit(benchmark::kMicrosecond);
 

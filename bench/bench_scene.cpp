@@ -1,6 +1,7 @@
 #include "bench_scene.hpp"
 
 #include <algorithm>
+#include <random>
 #include <time.h>
 
 namespace sa {
@@ -51,4 +52,30 @@ double kinematics_jacobian_s() {
   return t;
 }
 
+namespace {
+
+constexpr int kPerRow = 250;  // 1 m / 4 mm
+
+Vec3 raster_point(int i) {
+  const int row = i / kPerRow, k = i % kPerRow;
+  const double along = 0.004 * (row % 2 ? kPerRow - 1 - k : k);  // back and forth
+  return Vec3(0.8, along - 0.5, 0.6 - 0.07 * row);
+}
+
+}  // namespace
+
+Vec3 ga_history(History& e, int n, GaLayout layout) {
+  if (layout == GaLayout::Raster) {
+    for (int i = 0; i < n; ++i) e.add(raster_point(i));
+    // 1 cm beside the middle of the last complete row, where the kernel sees its points.
+    const int row = std::max(n / kPerRow - 1, 0);
+    return raster_point(row * kPerRow + kPerRow / 2) - Vec3(0, 0, 0.01);
+  }
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  for (int i = 0; i < n; ++i) e.add(Vec3(0.8, u(rng), 0.6 + u(rng)));
+  return Vec3(0.8, 0.0, 0.6);
+}
+
 }  // namespace sa
+

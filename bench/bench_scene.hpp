@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/frame.hpp"
+#include "core/history.hpp"
 #include "util/config.hpp"
 
 namespace sa {
@@ -30,5 +31,15 @@ double thread_cpu_s();
 
 // Median thread-CPU seconds of one eff_frame_eval at the home posture, measured once per process.
 double kinematics_jacobian_s();
+
+// Histories of n points for the g_A benchmarks (BM_gA, the ratio check), on the plane x = 0.8:
+//   uniform: spread over a fixed 0.6 m square, so the density grows with n (the worst case for a
+//            kernel with a cut-off: every point more is a point more near phi);
+//   raster:  as a spraying job lays them, 4 mm apart along 1 m rows 7 cm apart (0.2 m/s at 50 Hz,
+//            the job's row spacing), so the history grows in area at the job's density.
+// Returns the phi to query: the middle of the square, or 1 cm beside the middle of the last
+// complete row (n >= 250), where a kernel of a few cm sees the row's points.
+enum class GaLayout { Uniform, Raster };
+Vec3 ga_history(History& e, int n, GaLayout layout);
 
 }  // namespace sa

@@ -9,12 +9,12 @@ namespace sa {
 CycleLoop::CycleLoop(const CycleLoopOptions& o)
     : o_(o),
       c_(bench_config({"solver.backend=\"" + o.backend + "\"",
-                       std::string("task.avoid_screening=") + (o.screening ? "\"reachable\"" : "\"full\"")})),
+                       "task.avoid_screening=\"" + o.screening + "\""})),
       history_(0, Modulation{}.cutoff),
       k_(arm_kin_make(bench_scene().arm)) {
   BenchScene& s = bench_scene();
   task_ = std::make_unique<SprayTask>(s.arm, s.nozzle, o.mode, s.home, spray_standoff(s.m.get()), c_);
-  solver_ = solver_make(c_);
+  solver_ = task_->solver(solver_make(c_));
   // Constant beta as in the paper, its total strength |beta_0| n fixed at 0.05 so the target stays
   // within reach at every history size: this measures the cost of a cycle, not behaviour.
   mod_.beta_0 = -0.05 / std::max(o.points, 1);

@@ -15,7 +15,7 @@ namespace sa {
 struct CycleLoopOptions {
   Mode mode = Mode::Modulation;
   std::string backend = "ipopt";  // solver.backend
-  bool screening = true;          // task.avoid_screening reachable (constraint mode only)
+  std::string screening = "working_set";  // task.avoid_screening (constraint mode only)
   int points = 0;
 };
 

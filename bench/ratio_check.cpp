@@ -2,9 +2,12 @@
 // cancel out (never an absolute wall time):
 //   cycle/<mode>/<backend>[/<screening>]/<points>  median cycle time (setup + solve, thread CPU)
 //                                                 in kinematics + Jacobian evaluations
-//   constraint_full_over_screened/<backend>/<n>   what screening saves at n points
+//   constraint_full_over_screened/<backend>/<n>   what screening saves at n points (and the
+//   constraint_full_over_working_set/...           working set)
+//   constraint_working_set/<b>/10000_over_469  growth of the working set's cycle
 //   slsqp_over_ipopt/<mode>/<n>                   the backends against each other
-//   gA_fast_<beta>/1e5_over_1e3                   growth of the fast g_A with the history
+//   gA_fast_<beta>[_raster]/1e5_over_1e3          growth of the fast g_A with the history (points
+//                                                 over a fixed square, or laid as sprayed)
 // Usage:
 //   sabench-ratios --write FILE            measure and write FILE (results/baseline/timing.json)
 //   sabench-ratios --check FILE [--factor F]  measure, fail (exit 1) if a ratio exceeds F times
@@ -51,19 +54,16 @@ CycleResult measure_cycle(const CycleLoopOptions& o, int cycles) {
   return {median(t), it / cycles, rows};
 }
 
-// Median seconds of one g_A at n points spread over a 0.6 m square (as BM_gA).
-double measure_gA(Modulation::Beta beta, int n) {
+// Median seconds of one g_A at n points (as BM_gA).
+double measure_gA(Modulation::Beta beta, int n, GaLayout layout = GaLayout::Uniform) {
   Modulation mod;
   mod.eval = Modulation::Eval::Fast;
   mod.beta = beta;
   mod.sigma = 0.01;
   mod.cutoff = 0.03;
   History e(0, mod.cutoff);
-  std::mt19937 rng(2);
-  std::uniform_real_distribution<double> u(-0.3, 0.3);
-  for (int i = 0; i < n; ++i) e.add(Vec3(0.8, u(rng), 0.6 + u(rng)));
+  Vec3 phi = ga_history(e, n, layout), acc = Vec3::Zero();
   std::vector<double> batches;
-  Vec3 phi(0.8, 0.0, 0.6), acc = Vec3::Zero();
   for (int b = 0; b < 9; ++b) {
     const double t0 = thread_cpu_s();
     for (int i = 0; i < 2000; ++i) {
@@ -83,34 +83,48 @@ nlohmann::json measure() {
   struct Case {
     Mode mode;
     const char* backend;
-    bool screening;
+    const char* screening;
     int points, cycles;
   };
   const Case cases[] = {
-      {Mode::Direct, "ipopt", true, 0, 40},          {Mode::Direct, "slsqp", true, 0, 200},
-      {Mode::Modulation, "ipopt", true, 10000, 40},  {Mode::Modulation, "slsqp", true, 10000, 200},
-      {Mode::Constraint, "ipopt", true, 469, 40},    {Mode::Constraint, "ipopt", false, 469, 20},
-      {Mode::Constraint, "slsqp", true, 469, 40},    {Mode::Constraint, "slsqp", false, 469, 20},
+      {Mode::Direct, "ipopt", "", 0, 40},
+      {Mode::Direct, "slsqp", "", 0, 200},
+      {Mode::Modulation, "ipopt", "", 10000, 40},
+      {Mode::Modulation, "slsqp", "", 10000, 200},
+      {Mode::Constraint, "ipopt", "working_set", 469, 40},
+      {Mode::Constraint, "ipopt", "working_set", 10000, 40},
+      {Mode::Constraint, "ipopt", "reachable", 469, 40},
+      {Mode::Constraint, "ipopt", "full", 469, 20},
+      {Mode::Constraint, "slsqp", "working_set", 469, 40},
+      {Mode::Constraint, "slsqp", "working_set", 10000, 40},
+      {Mode::Constraint, "slsqp", "reachable", 469, 40},
+      {Mode::Constraint, "slsqp", "full", 469, 20},
   };
   for (const Case& c : cases) {
     const std::string name = std::string("cycle/") + mode_name(c.mode) + "/" + c.backend +
-                             (c.mode == Mode::Constraint ? (c.screening ? "/screened" : "/full") : "") + "/" +
+                             (c.mode == Mode::Constraint ? std::string("/") + c.screening : "") + "/" +
                              std::to_string(c.points);
-    const CycleResult r = measure_cycle({c.mode, c.backend, c.screening, c.points}, c.cycles);
+    const CycleResult r = measure_cycle({c.mode, c.backend, *c.screening ? c.screening : "working_set", c.points}, c.cycles);
     cyc[name] = r;
     ratios[name] = r.cycle_s / kin;
     info[name] = {{"cycle_us", 1e6 * r.cycle_s}, {"iterations", r.iterations}, {"rows", r.rows}};
   }
-  for (const char* b : {"ipopt", "slsqp"})
-    ratios[std::string("constraint_full_over_screened/") + b + "/469"] =
-        cyc[std::string("cycle/constraint/") + b + "/full/469"].cycle_s /
-        cyc[std::string("cycle/constraint/") + b + "/screened/469"].cycle_s;
+  for (const std::string b : {"ipopt", "slsqp"}) {
+    const std::string c = "cycle/constraint/" + b;
+    ratios["constraint_full_over_screened/" + b + "/469"] = cyc[c + "/full/469"].cycle_s / cyc[c + "/reachable/469"].cycle_s;
+    ratios["constraint_full_over_working_set/" + b + "/469"] = cyc[c + "/full/469"].cycle_s / cyc[c + "/working_set/469"].cycle_s;
+    // Flatness: the working set's cycle from 469 to 10^4 points in the history.
+    ratios["constraint_working_set/" + b + "/10000_over_469"] =
+        cyc[c + "/working_set/10000"].cycle_s / cyc[c + "/working_set/469"].cycle_s;
+  }
   ratios["slsqp_over_ipopt/modulation/10000"] =
       cyc["cycle/modulation/slsqp/10000"].cycle_s / cyc["cycle/modulation/ipopt/10000"].cycle_s;
   ratios["gA_fast_constant/1e5_over_1e3"] =
       measure_gA(Modulation::Beta::Constant, 100000) / measure_gA(Modulation::Beta::Constant, 1000);
   ratios["gA_fast_kernel/1e5_over_1e3"] =
       measure_gA(Modulation::Beta::Kernel, 100000) / measure_gA(Modulation::Beta::Kernel, 1000);
+  ratios["gA_fast_kernel_raster/1e5_over_1e3"] = measure_gA(Modulation::Beta::Kernel, 100000, GaLayout::Raster) /
+                                                 measure_gA(Modulation::Beta::Kernel, 1000, GaLayout::Raster);
   nlohmann::json j;
   j["what"] = "timing ratios measured in one run by build/sabench-ratios (bench/ratio_check.cpp); cycle/* are "
               "median cycle times (thread CPU) in kinematics+Jacobian evaluations";

@@ -12,7 +12,10 @@
   Site "tcp": midway between the distal pads, z as the flange.
 
   Finger A sits at +x; B and C at -x are turned half a turn about z, so all three share one
-  local layout (pads on local -x, closing about local -y).
+  local layout (pads on local -x, closing about local -y). B and C sit at y = +-0.02, their pads
+  covering |y| = 0.007..0.033: any object wider than 1.4 cm meets both (a cylinder on the pads'
+  inner edges, a V that centres it). At y = +-0.035 the 4 cm cylinder fitted between B and C and
+  was squeezed out whenever the tcp was a few mm off its axis.
 -->
 <mujoco>
   <body name="gripper_base" childclass="gripper">
@@ -40,7 +43,7 @@
         </body>
       </body>
     </body>
-    <body name="gripper_b_prox" pos="-0.05 0.035 0.094" quat="0 0 0 1">
+    <body name="gripper_b_prox" pos="-0.05 0.02 0.094" quat="0 0 0 1">
       <joint name="gripper_b_1" class="gripper_prox"/>
       <inertial pos="0 0 0.0275" mass="0.05" diaginertia="0.000015 0.000015 0.000005"/>
       <geom name="gripper_b_knuckle" class="gripper_dark" type="cylinder" size="0.012 0.016" quat="0.707107 0.707107 0 0"/>
@@ -59,7 +62,7 @@
         </body>
       </body>
     </body>
-    <body name="gripper_c_prox" pos="-0.05 -0.035 0.094" quat="0 0 0 1">
+    <body name="gripper_c_prox" pos="-0.05 -0.02 0.094" quat="0 0 0 1">
       <joint name="gripper_c_1" class="gripper_prox"/>
       <inertial pos="0 0 0.0275" mass="0.05" diaginertia="0.000015 0.000015 0.000005"/>
       <geom name="gripper_c_knuckle" class="gripper_dark" type="cylinder" size="0.012 0.016" quat="0.707107 0.707107 0 0"/>

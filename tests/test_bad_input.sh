@@ -116,6 +116,33 @@ expect 2 "--out is required" -- "${spray[@]}"
 expect 2 "A subcommand is required" -- "$sabench"
 expect 2 "grasp.source = replay needs grasp.log" -- "$sabench" grasp --set grasp.source=replay --set grasp.render=false --out "$out"
 
+echo "--- sweep files and --shard (more in test_sweep_cli.sh: unknown key, empty list, repetitions 0)"
+printf 'description = "no experiment"\n' >"$tmp/sw_noexp.toml"
+printf 'experiment = "paint"\n' >"$tmp/sw_exp.toml"
+printf 'experiment = "spray"\nrepetitions = "two"\n' >"$tmp/sw_type.toml"
+printf 'experiment = "spray"\n[grid\nmode = ["direct"]\n' >"$tmp/sw_syntax.toml"
+printf 'experiment = "spray"\n[grid]\n' >"$tmp/sw_grid.toml"
+printf 'experiment = "spray"\n[grid]\nmode = "direct"\n' >"$tmp/sw_list.toml"
+printf 'experiment = "spray"\nseeds = [1, 1]\n' >"$tmp/sw_seeds.toml"
+printf 'experiment = "spray"\n[base]\n"task.rho.look_at" = -1\n' >"$tmp/sw_negative.toml"
+printf 'experiment = "spray"\n[grid]\n"task.psi" = [nan]\n' >"$tmp/sw_nan.toml"
+printf 'experiment = "spray"\n[base]\n"render.enabled" = false\n' >"$tmp/sw_ok.toml"
+printf 'experiment = "spray"\n[base]\n"task.psi" = 0.25 \xc2\xb0\n' >"$tmp/sw_deg.toml"
+expect 2 "$tmp/sw_noexp.toml: missing required key 'experiment'" "expected \"spray\" or \"grasp\"" -- "$sabench" sweep "$tmp/sw_noexp.toml" --out "$out"
+expect 2 "$tmp/sw_exp.toml:1: key 'experiment'" "value 'paint' is not one of: spray, grasp" -- "$sabench" sweep "$tmp/sw_exp.toml" --out "$out"
+expect 2 "$tmp/sw_type.toml:2: key 'repetitions'" "expected an integer" -- "$sabench" sweep "$tmp/sw_type.toml" --out "$out"
+expect 2 "$tmp/sw_syntax.toml:2" "TOML syntax error" -- "$sabench" sweep "$tmp/sw_syntax.toml" --out "$out"
+expect 2 "$tmp/sw_grid.toml:2: key 'grid'" "the grid is empty" -- "$sabench" sweep "$tmp/sw_grid.toml" --out "$out"
+expect 2 "$tmp/sw_list.toml:3: key 'grid.mode'" "expected a list of values" -- "$sabench" sweep "$tmp/sw_list.toml" --out "$out"
+expect 2 "$tmp/sw_seeds.toml:2: key 'seeds'" "seed 1 is listed twice" -- "$sabench" sweep "$tmp/sw_seeds.toml" --out "$out"
+expect 2 "key 'task.rho.look_at'" "value -1" "non-negative" -- "$sabench" sweep "$tmp/sw_negative.toml" --out "$out"
+expect 2 "key 'task.psi'" "value nan" "finite" -- "$sabench" sweep "$tmp/sw_nan.toml" --out "$out"
+expect 2 "$tmp/sw_deg.toml:3: TOML syntax error: a non-ASCII character" -- "$sabench" sweep "$tmp/sw_deg.toml" --out "$out"
+expect 2 "--shard '0/2': expected I/N" -- "$sabench" sweep "$tmp/sw_ok.toml" --shard 0/2 --out "$out"
+expect 2 "--shard '1/0': expected I/N" -- "$sabench" sweep "$tmp/sw_ok.toml" --shard 1/0 --out "$out"
+expect 2 "--shard '': expected I/N" -- "$sabench" sweep "$tmp/sw_ok.toml" --shard "" --out "$out"
+expect 2 "--shard '1/2/3': expected I/N" -- "$sabench" sweep "$tmp/sw_ok.toml" --shard 1/2/3 --out "$out"
+
 echo "--- scenes"
 cp "$scenes"/*.xml "$tmp/"
 sed -i 's/name="flange"/name="not_flange"/' "$tmp"/lwr4_*.xml
@@ -128,6 +155,10 @@ expect 2 "scene '$scenes/spray.xml' has no objects" -- "$sabench" grasp --set gr
 expect 2 "scene '$data/scenes/arm6.xml' has no joint named 'lwr_a7'" "expected a 7-joint arm" -- "${spray[@]}" --set "scene=\"$data/scenes/arm6.xml\"" --out "$out"
 expect 2 "scene '$data/scenes/arm8.xml' has joint 'lwr_a8'" "expected a 7-joint arm" -- "${spray[@]}" --set "scene=\"$data/scenes/arm8.xml\"" --out "$out"
 expect 2 "scene '$data/scenes/arm_slide.xml': joint 'lwr_a4'" "expected a hinge joint with a range" -- "$sabench" render --scene "$data/scenes/arm_slide.xml" --out "$out"
+mkdir -p "$tmp/notcp"
+cp "$scenes"/*.xml "$tmp/notcp/"
+sed -i 's/name="tcp"/name="not_tcp"/' "$tmp/notcp/gripper.xml"
+expect 2 "scene '$tmp/notcp/grasp.xml' has no site named 'tcp'" -- "$sabench" grasp --set "grasp.scene=\"$tmp/notcp/grasp.xml\"" --set grasp.render=false --out "$out"
 
 echo "--- operator logs (sabench grasp --log)"
 grasp=("$sabench" grasp --set grasp.render=false --set grasp.objects=1)
@@ -164,6 +195,9 @@ echo "--- output directories"
 expect 1 "--out '/proc/nope/x': cannot create directory" -- "${spray[@]}" --out /proc/nope/x
 expect 1 "--out '$tmp/a_file': exists and is not a directory" -- "${spray[@]}" --out "$tmp/a_file"
 expect 1 "--out '$tmp/a_file/sub': cannot create directory" -- "${spray[@]}" --out "$tmp/a_file/sub"
+expect 1 "--out '/proc/nope/x': cannot create directory" -- "$sabench" sweep "$tmp/sw_ok.toml" --out /proc/nope/x
+expect 1 "--out '/proc/nope/x': cannot create directory" -- "$sabench" grasp --set grasp.render=false --set grasp.objects=1 --out /proc/nope/x
+expect 1 "cannot write PNG '/proc/nope.png'" -- "$sabench" render --scene spray --width 64 --height 48 --out /proc/nope.png
 # A complete result directory survives a run that fails, whether on bad input or while writing.
 mkdir -p "$tmp/complete"
 echo '{"complete": true}' >"$tmp/complete/metrics.json"
@@ -174,6 +208,61 @@ cases=$((cases + 1))
 [ "$(cat "$tmp/complete/metrics.json")" = '{"complete": true}' ] || fail "a failed run changed $tmp/complete"
 [ "$(ls -A "$tmp/complete")" = "metrics.json" ] || fail "a failed run left files in $tmp/complete: $(ls -A "$tmp/complete")"
 ls -A "$tmp" | grep -q '\.partial-' && fail "a failed run left a partial directory: $(ls -A "$tmp")"
+
+echo "--- SIGINT, SIGTERM and SIGKILL during a single run"
+# The default job (569 cycles, a few seconds) is stopped once its hidden partial directory exists:
+# exit by the signal, one line on stderr, the partial directory removed, the old results untouched.
+mkdir -p "$tmp/sig"
+echo '{"complete": true}' >"$tmp/sig/metrics.json"
+partials() { find "$tmp" -maxdepth 1 \( -name ".$1.partial-*" -o -name ".$1.old-*" \) | sort; }
+wait_partial() {  # wait_partial NAME: until the run's partial directory exists (at most 30 s)
+  for _ in $(seq 300); do
+    [ -n "$(partials "$1")" ] && return 0
+    sleep 0.1
+  done
+  return 1
+}
+for sig in INT TERM; do
+  # A background job of a script starts with SIGINT ignored (and sabench keeps an ignored signal
+  # ignored): env gives it the default action back.
+  env --default-signal=INT "$sabench" spray --set render.enabled=false --out "$tmp/sig" >/dev/null 2>"$tmp/sig.err" &
+  pid=$!
+  wait_partial sig || fail "SIG$sig: no partial directory appeared"
+  sleep 0.3
+  kill -$sig $pid
+  wait $pid
+  rc=$?
+  want=$([ $sig = INT ] && echo 130 || echo 143)
+  [ $rc -eq $want ] || fail "SIG$sig: exit $rc, want $want (stderr: $(cat "$tmp/sig.err"))"
+  grep -qF "sabench: interrupted by SIG$sig: the partial results were removed, --out '$tmp/sig' is as it was" "$tmp/sig.err" ||
+    fail "SIG$sig: message: $(cat "$tmp/sig.err")"
+  [ -z "$(partials sig)" ] || fail "SIG$sig left $(partials sig)"
+  [ "$(cat "$tmp/sig/metrics.json")" = '{"complete": true}' ] && [ "$(ls -A "$tmp/sig")" = metrics.json ] ||
+    fail "SIG$sig changed the old results: $(ls -A "$tmp/sig")"
+  echo "ok: SIG$sig: exit $rc, partial directory removed, old results kept"
+done
+# SIGKILL cannot be handled: the partial directory stays, and the next run of the same --out
+# removes it (and the stale ones of dead processes, not those of other directories or live ones).
+"$sabench" spray --set render.enabled=false --out "$tmp/sig" >/dev/null 2>&1 &
+pid=$!
+wait_partial sig || fail "SIGKILL: no partial directory appeared"
+kill -KILL $pid
+wait $pid 2>/dev/null
+[ -n "$(partials sig)" ] || fail "SIGKILL: expected a partial directory left behind"
+mkdir "$tmp/.sig.partial-999999999" "$tmp/.sig.old-999999998" "$tmp/.sig2.partial-999999999" "$tmp/.sig.partial-$$"
+"${spray[@]}" --out "$tmp/sig" >/dev/null 2>&1 || fail "rerun after SIGKILL failed"
+[ "$(partials sig)" = "$tmp/.sig.partial-$$" ] || fail "rerun after SIGKILL: left $(partials sig), want only the live process's"
+[ -d "$tmp/.sig2.partial-999999999" ] || fail "rerun after SIGKILL removed another directory's partial"
+[ -f "$tmp/sig/cycles.csv" ] || fail "rerun after SIGKILL: no results"
+rm -rf "$tmp/.sig.partial-$$" "$tmp/.sig2.partial-999999999"
+# Killed between commit's two renames: DIR is gone, the old results sit in .DIR.old-PID. The next
+# run puts them back first, so a run that then fails (writes failing) leaves them as they were.
+mkdir "$tmp/.gone.old-999999999"
+echo '{"complete": "old"}' >"$tmp/.gone.old-999999999/metrics.json"
+(trap '' XFSZ; ulimit -f 8; "${spray[@]}" --out "$tmp/gone" >/dev/null 2>&1) && fail "a run under ulimit -f 8 succeeded"
+[ "$(cat "$tmp/gone/metrics.json" 2>/dev/null)" = '{"complete": "old"}' ] || fail "stale .gone.old-PID was not put back as gone/"
+[ -z "$(partials gone)" ] || fail "left $(partials gone)"
+echo "ok: SIGKILL: the rerun removes stale partial directories, puts back stale old results"
 
 echo "--- faults at run time"
 # Solver failures (iteration limit, time limit, infeasible constraints) are flagged and counted, the

@@ -129,6 +129,22 @@ TEST(Config, NonAsciiOutsideStringsIsASyntaxErrorNotUndefinedBehaviour) {
   EXPECT_EQ(c.get("name", ""), "\xc2\xb0""C");
 }
 
+// Found by fuzzing (corpus crash-toml-unreachable-glued-string): a string glued to the token before
+// it in a value, a = 1."§", sent toml++ into the same bug; valid strings, keys and arrays still load.
+TEST(Config, NonAsciiInAStringGluedToAValueIsASyntaxError) {
+  for (const char* bad : {"a = 1.\"\xc2\xa7\"\n", "a = 0x'\xc2\xa7'\n", "a = [1, 2e\"\xc2\xa7\"]\n",
+                          "a = {b = 1_\"\"\"\xc2\xa7\"\"\"}\n"}) {
+    const std::string path = write_temp("sa_cfg10.toml", std::string("x = 1\n") + bad);
+    EXPECT_NE(error_of([&] { Config::load(path); }).find(path + ":2: TOML syntax error"), std::string::npos) << bad;
+  }
+  Config ok = Config::load(write_temp("sa_cfg11.toml",
+                                      "a = [1, \"\xc3\xa9\", [\"\xc3\xa9\"]] # \xc2\xb0\nt = {b = \"\xc3\xa9\", c.\"\xc3\xa9\" = 2}\n"
+                                      "k.\"\xc3\xa9\" = 3\n[s.\"\xc3\xa9\"]\nv = 4\n"));
+  EXPECT_EQ(ok.get("t.b", ""), "\xc3\xa9");
+  EXPECT_EQ(ok.get("k.\xc3\xa9", 0), 3);
+  EXPECT_EQ(ok.get("s.\xc3\xa9.v", 0), 4);
+}
+
 TEST(Config, SyntaxErrorNamesLine) {
   const std::string path = write_temp("sa_cfg5.toml", "a = 1\nb = = 2\n");
   EXPECT_NE(error_of([&] { Config::load(path); }).find(path + ":2: TOML syntax error"), std::string::npos);

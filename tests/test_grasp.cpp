@@ -23,7 +23,7 @@ namespace {
 const std::string kData = std::string(SABENCH_TEST_DATA_DIR);
 
 std::string write_tmp(const std::string& name, const std::string& text) {
-  const std::string p = (std::filesystem::temp_directory_path() / ("sabench_grasp_" + name)).string();
+  std::string p = (std::filesystem::temp_directory_path() / ("sabench_grasp_" + name)).string();
   std::ofstream(p) << text;
   return p;
 }
@@ -120,67 +120,140 @@ TEST_P(GraspModes, SameSeedSameTrajectory) {
   EXPECT_EQ(csv[0], csv[1]);
 }
 
+// Trial 2 of a two-trial run (seeds 1, 2) is the trial of seed 2 run alone: nothing of trial 1
+// (scene, solver warm start, task, map, renderer) carries over.
+TEST_P(GraspModes, SecondTrialOfARunEqualsItRunAlone) {
+  const auto run = [&](int trials, int seed, const std::string& name) {
+    const std::string dir = (std::filesystem::temp_directory_path() / ("sabench_grasp_det_" + name + GetParam())).string();
+    std::filesystem::remove_all(dir);
+    Config c = short_config(GetParam(), 1, 12);
+    c.set("grasp.render=true");  // trial 1 is rendered, trial 2 of the pair is not
+    c.set("grasp.render_width=64");
+    c.set("grasp.render_height=48");
+    grasp_experiment(grasp_options_from_config(c), c, trials, seed, dir);
+    std::ifstream in(dir + "/metrics.json");
+    nlohmann::json t = nlohmann::json::parse(in)["per_trial"][trials - 1];
+    t.erase("solver");  // timing
+    t.erase("trial");
+    std::ifstream log(dir + "/commands_" + std::to_string(trials) + ".csv");
+    const std::string commands((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    std::filesystem::remove_all(dir);
+    return std::make_pair(t, commands);
+  };
+  const auto pair = run(2, 1, "pair"), alone = run(1, 2, "alone");
+  EXPECT_GT(std::count(alone.second.begin(), alone.second.end(), '\n'), 300);
+  EXPECT_EQ(pair.first.dump(), alone.first.dump());
+  EXPECT_TRUE(pair.second == alone.second) << "the command logs differ";
+}
+
 INSTANTIATE_TEST_SUITE_P(Grasp, GraspModes, ::testing::Values("direct", "modulation"));
 
-// The simulated operator until the object is lifted, then the fastest the controller allows
-// (|u_t| = u_max per cycle, 1 m/s) back and forth along y and x with the grip closed.
-class ShakeSource final : public CommandSource {
+// A scripted pick of object k with the tcp off its axis by `off` (what an operator's misjudgement
+// does), then the fastest the controller allows (|u_t| = u_max per cycle, 1 m/s) up, along y and
+// along x with the grip closed, then 1 s at rest.
+class PickAndShake final : public CommandSource {
  public:
-  ShakeSource(SimulatedOperator& op) : op_(op) {}
-  const char* name() const override { return "shake"; }
-  int target() const override { return shaking_ ? -1 : op_.target(); }
+  PickAndShake(int k, const Vec3& off, double table_z) : k_(k), off_(off), table_z_(table_z) {}
+  const char* name() const override { return "pick_and_shake"; }
+  int target() const override { return phase_ < 3 ? k_ : -1; }
   bool next(const OperatorView& view, GripCommand& c) override {
-    if (!shaking_) {
-      op_.next(view, c);
-      if (op_.model().phase() == OperatorModel::Phase::Carry) {
-        shaking_ = true;
-        t0_ = view.t;
-      }
-      return true;
-    }
+    const Vec3 obj = view.objects[k_] + off_;
+    const auto go = [&](const Vec3& goal) {
+      Vec3 v = 3.0 * (goal - view.tcp);
+      if (v.norm() > 0.25) v *= 0.25 / v.norm();
+      return v;
+    };
     const double s = view.t - t0_;
-    const double v = 1.0;
-    c.grip = true;
-    c.v = s < 0.3 ? Vec3(0, 0, v) : s < 0.6 ? Vec3(0, v, 0) : s < 1.0 ? Vec3(0, -v, 0) : s < 1.3 ? Vec3(-v, 0, 0) : s < 1.6 ? Vec3(v, 0, 0) : Vec3::Zero();
-    return s < 2.6;  // 1 s at rest at the end
+    c.grip = phase_ >= 2;
+    switch (phase_) {
+      case 0: {  // above the object, high enough to clear everything
+        const Vec3 goal(obj.x(), obj.y(), table_z_ + 0.25);
+        c.v = go(goal);
+        if ((goal - view.tcp).norm() < 0.002) phase_ = 1;
+        break;
+      }
+      case 1: {  // straight down to the operator's grasp height
+        const Vec3 goal = obj + Vec3(0, 0, 0.006);
+        c.v = go(goal);
+        if ((goal - view.tcp).norm() < 0.002) phase_ = 2, t0_ = view.t;
+        break;
+      }
+      case 2:  // close and wait
+        c.v.setZero();
+        if (s > 0.8) phase_ = 3, t0_ = view.t;
+        break;
+      default: {
+        const double v = 1.0;
+        c.v = s < 0.3 ? Vec3(0, 0, v) : s < 0.6 ? Vec3(0, v, 0) : s < 1.0 ? Vec3(0, -v, 0) : s < 1.3 ? Vec3(-v, 0, 0) : s < 1.6 ? Vec3(v, 0, 0) : Vec3::Zero();
+        shaking = s < 1.6;
+        return s < 2.6;
+      }
+    }
+    return view.t < 20;
   }
-  bool shaking_ = false;
-  double t0_ = 0;
+  bool shaking = false;
 
  private:
-  SimulatedOperator& op_;
+  int k_;
+  Vec3 off_;
+  double table_z_, t0_ = 0;
+  int phase_ = 0;
 };
 
-TEST(Grasp, HeldObjectStaysInGripperAtFullSpeed) {
-  Config c = short_config("direct", 1, 30);
-  c.set("grasp.operator.delay=0");
+struct HeldCase {
+  const char* object;
+  double dx, dy;  // m, tcp off the object's axis
+};
+
+class HeldAtFullSpeed : public ::testing::TestWithParam<HeldCase> {};
+
+// Every object, the small cylinder included, grasped a few millimetres off its axis, stays in the
+// gripper while the arm moves at full speed.
+TEST_P(HeldAtFullSpeed, ObjectStaysInGripper) {
+  const HeldCase hc = GetParam();
+  Config c = short_config("direct", 6, 30);
   const GraspOptions o = grasp_options_from_config(c);
   GraspEnv env(o, c);
   c.finish();
-  SimulatedOperator op(o.op, env.scene(), env.order(), o.dt, 3);
-  ShakeSource src(op);
-  GraspTrial trial(env, src, 1, 3);
-  const int k = env.order()[0];
+  const GraspScene& s = env.scene();
+  int k = -1;
+  for (std::size_t i = 0; i < s.objects.size(); ++i)
+    if (s.objects[i].name == hc.object) k = static_cast<int>(i);
+  ASSERT_GE(k, 0);
+  PickAndShake src(k, Vec3(hc.dx, hc.dy, 0), s.table_z);
+  GraspTrial trial(env, src, 1, 1);
   double peak = 0, worst_offset = 0;
-  Vec3 prev = Vec3::Zero();
+  Vec3 prev = Vec3::Zero(), rel0 = Vec3::Zero();
+  bool shook = false;
   while (trial.step()) {
-    const Vec3 tcp = trial.rows().back().tcp;
-    if (src.shaking_) {
+    const Vec3 tcp = Eigen::Map<const Vec3>(trial.data()->site_xpos + 3 * s.tcp_site);  // after the cycle's physics
+    const Vec3 rel = object_pos(s, trial.data(), k) - tcp;
+    if (src.shaking) {
+      if (!shook) rel0 = rel;
+      shook = true;
       peak = std::max(peak, (tcp - prev).norm() / o.dt);
-      const Vec3 p = object_pos(env.scene(), trial.data(), k);
-      worst_offset = std::max(worst_offset, (p - tcp).norm());
+      worst_offset = std::max(worst_offset, (rel - rel0).norm());
     }
     prev = tcp;
   }
-  ASSERT_TRUE(src.shaking_) << "the operator never lifted the object: " << trial.result().stop_reason;
+  ASSERT_TRUE(shook) << "never lifted: " << trial.result().stop_reason;
+  const Vec3 p = object_pos(s, trial.data(), k);
+  std::printf("[ %s %+.3f %+.3f ] peak tcp speed %.2f m/s, object moved %.4f m in the gripper, held by %d, z %.3f\n",
+              hc.object, hc.dx, hc.dy, peak, worst_offset, trial.held_object(), p.z() - s.table_z);
   EXPECT_EQ(trial.result().stop_reason, "source_ended");
-  std::printf("[ shake ] peak tcp speed %.2f m/s, object within %.3f m of the tcp, held by %d\n", peak, worst_offset,
-              trial.held_object());
   EXPECT_GT(peak, 0.6);
   EXPECT_EQ(trial.held_object(), k);
-  EXPECT_LT(worst_offset, 0.03);
-  EXPECT_GT(object_pos(env.scene(), trial.data(), k).z(), env.scene().table_z + 0.1);
+  EXPECT_LT(worst_offset, 0.01);
+  EXPECT_GT(p.z(), s.table_z + 0.15);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Grasp, HeldAtFullSpeed,
+    ::testing::Values(HeldCase{"obj_blue_2", 0, 0}, HeldCase{"obj_blue_2", 0.01, 0}, HeldCase{"obj_blue_2", 0, 0.01},
+                      HeldCase{"obj_blue_2", -0.008, -0.008}, HeldCase{"obj_red_2", 0.006, -0.006},
+                      HeldCase{"obj_green_2", -0.006, 0.006}, HeldCase{"obj_red_1", -0.01, 0},
+                      HeldCase{"obj_green_1", -0.006, -0.006}, HeldCase{"obj_blue_1", 0.006, -0.006}),
+    [](const ::testing::TestParamInfo<HeldCase>& tp) { return std::string(tp.param.object) + "_" + std::to_string(tp.index); });
 
 TEST(Grasp, ReplayingACommandLogTwiceIsIdentical) {
   std::string csv[2];
@@ -341,7 +414,7 @@ TEST(Joystick, ReadsKernelEventsFromTheDevice) {
   ::close(w);
   std::filesystem::remove(path);
   o.device = path + "_missing";
-  EXPECT_THROW(JoystickSource{o}, InputError);
+  EXPECT_THROW(JoystickSource{o}, InputError);  // cppcheck-suppress unusedScopedObject
 }
 
 // An object on top of a pile in the bin is placed while its lower part is inside the walls.
@@ -386,6 +459,21 @@ TEST(GraspScene, GraspYawIsTheLeastRotationNearHome) {
   const Mat3 R0 = gripper_down(0.2), R1 = gripper_down(1.4);
   EXPECT_NEAR(Eigen::AngleAxisd(rotation_step(R0, R1, 0.03) * R0.transpose()).angle(), 0.03, 1e-12);
   EXPECT_TRUE(rotation_step(R0, R1, 2.0).isApprox(R1));
+}
+
+// What the simulated operator's grasp tolerance rests on: how far the closing direction is
+// turned from an object's narrow side, modulo its symmetry; a cylinder is never misaligned.
+TEST(GraspScene, MisalignmentIsTheTurnFromTheNarrowSide) {
+  ModelPtr m = scene_load("grasp");
+  const GraspScene s = grasp_scene_make(m.get());
+  for (const GraspObject& o : s.objects) {
+    const Mat3 Ro = Eigen::AngleAxisd(0.4, Vec3::UnitZ()).toRotationMatrix();
+    const double aligned = gripper_yaw(grasp_rotation(o, Ro, 0.0, 0.0));
+    EXPECT_NEAR(grasp_misalignment(o, Ro, aligned), 0.0, 1e-9) << o.name;
+    const double turned = grasp_misalignment(o, Ro, aligned + 0.3);
+    EXPECT_NEAR(turned, o.cylinder ? 0.0 : 0.3, 1e-9) << o.name;
+    EXPECT_NEAR(grasp_misalignment(o, Ro, aligned + M_PI), 0.0, 1e-9) << o.name;  // the fingers swapped
+  }
 }
 
 TEST(GraspScene, GraspOrientationPointsDownAcrossTheNarrowSide) {

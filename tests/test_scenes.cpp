@@ -265,6 +265,7 @@ TEST(GraspScene, ObjectsRestStillOnTheTable) {
   const Vec7 q_home = arm_home(m.get(), arm);
   const std::vector<int> objs = object_bodies(m.get());
   std::vector<Vec3> start;
+  start.reserve(objs.size());
   for (int b : objs) start.emplace_back(Eigen::Map<const Vec3>(d->xpos + 3 * b));
   for (int step = 0; step < 1000; ++step) {
     actuate_arm(arm, d.get(), q_home, Vec7::Zero());

@@ -1,6 +1,6 @@
 // Constraint screening (core/avoid_screen.hpp): a point left out is satisfied everywhere in the
 // cycle's box (checked at random states and at the box corners), and the screened problem has the
-// full problem's solution with either backend.
+// full problem's solution with either backend; so has the working set.
 #include <random>
 
 #include <gtest/gtest.h>
@@ -109,6 +109,75 @@ TEST(AvoidScreen, GivesTheFullSetsSolution) {
     EXPECT_LE(p.violation(), 1e-6) << backend;
     std::printf("[ %s ] %d of %d rows, iterations full %d screened %d, max|dx| %.2e\n", backend, rows, h.size(),
                 full.iterations, screened.iterations, (x_full - x_screened).cwiseAbs().maxCoeff());
+  }
+}
+
+// The working set (AvoidWorkingSet) against the full set. Its solution is feasible for every point
+// and leaves out only inactive ones, so it is a KKT point of the full set. With SLSQP (an active-set
+// QP, on which inactive rows have no effect) it is the full set's solution exactly. Ipopt's log
+// barrier feels every row, inactive ones too, so its path depends on the rows: on the fixture (a
+// ring of points around the goal, two local optima on the circle the aim must stay outside) the
+// full set took 45 iterations into the other optimum (cost 17.21), the working set and SLSQP either
+// way end at 17.60. So Ipopt's working-set solution is checked against SLSQP's full-set one.
+// Histories: the fixture's ring plus spread points (the working set at the warm start is final),
+// and one point beyond the near margin at the warm start that the aim runs into (a re-solve).
+TEST(AvoidWorkingSet, GivesAKktPointOfTheFullSet) {
+  struct Case {
+    const char* what;
+    int n;
+    uint32_t seed;
+    double clear;
+  };
+  for (const Case& k : {Case{"ring + 300", 300, 5, 0.08}, Case{"ring + 150", 150, 7, 0.045}, Case{"ahead", -1, 0, 0}}) {
+    Vec7 x_ref = Vec7::Zero();
+    for (const char* backend : {"slsqp", "ipopt"}) {
+      SprayFixture s(Mode::Constraint);
+      History h = k.n >= 0 ? history_around(s, k.n, k.seed, k.clear) : History(0, 0.06);
+      if (k.n < 0) {
+        // The aim runs from p0 towards p_t = p0 + 4 cm along R.col(0): a point 4.5 cm ahead is
+        // beyond r + kNear = 4 cm at the warm start and within r of the aim once it moves.
+        ArmKin kin = arm_kin_make(s.arm);
+        EffFrame f;
+        eff_frame_eval(s.arm, kin, s.nozzle, s.x_t, f);
+        h.add(f.o + s.task->standoff.delta * f.axis() + 0.045 * f.R.col(0));
+      }
+      Problem& p = s.task->problem;
+      Config c;
+      c.set(std::string("solver.backend=\"") + backend + "\"");
+      c.set("solver.time_limit=10");
+      c.set("solver.max_iter=1000");
+      auto full_solver = solver_make(c);
+      AvoidWorkingSet working(solver_make(c), s.task->avoid);
+      s.task->avoid.points = h.points();
+      Vec7 x_full = s.x_t;
+      const SolveStats full = full_solver->solve(p, x_full);
+      working.set_history(h);
+      Vec7 x_work = s.x_t;
+      const SolveStats work = working.solve(p, x_work);
+      const int rows = static_cast<int>(s.task->avoid.points.size());
+      ASSERT_TRUE(full.ok) << backend << " " << full.status;
+      ASSERT_TRUE(work.ok) << backend << " " << work.status;
+      if (k.n >= 0) {
+        EXPECT_LT(rows, h.size()) << backend;
+      } else {
+        EXPECT_EQ(working.rounds(), 2) << backend;
+      }
+      if (std::string(backend) == "slsqp") {
+        // One round: the same QPs as the full set's. A re-solve starts from the first solution, another
+        // path to the optimum: SameOptimum's bound (measured 2.5e-8 rad).
+        EXPECT_LT((x_full - x_work).cwiseAbs().maxCoeff(), working.rounds() == 1 ? 1e-12 : 2e-5) << k.what;
+        x_ref = x_full;
+      }
+      EXPECT_LT((x_ref - x_work).cwiseAbs().maxCoeff(), 2e-5) << backend << " " << k.what;  // SameOptimum's bound
+      s.task->avoid.points = h.points();
+      p.prepare();
+      p.eval(x_work);
+      EXPECT_LE(p.violation(), 1e-6) << backend;
+      std::printf("[ %s, %s ] %d of %d rows, %d rounds, iterations full %d working set %d, cost %.9g vs %.9g, "
+                  "max|dx| %.2e\n",
+                  backend, k.what, rows, h.size(), working.rounds(), full.iterations, work.iterations, full.cost,
+                  work.cost, (x_full - x_work).cwiseAbs().maxCoeff());
+    }
   }
 }
 

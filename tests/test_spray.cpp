@@ -1,5 +1,6 @@
 // The spraying experiment end to end: short jobs in every mode on both walls, the paper's claim on
 // the full default job, determinism, and config errors before anything is written.
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,9 +21,19 @@ std::string temp_dir(const std::string& name) {
   return p.string();
 }
 
+// Under the sanitizers (scripts/sanitize) the code runs many times slower and the default 20 ms
+// CPU-time budget of a solve (solver.time_limit) would fail most cycles; that run sets
+// SABENCH_TEST_TIME_FACTOR and the budget is scaled by it. Unset (every other run): the default
+// budget, as a user gets it, which the tests below hold the solver to.
+void scale_time_budget(Config& c) {
+  const char* f = std::getenv("SABENCH_TEST_TIME_FACTOR");
+  if (f && *f) c.set("solver.time_limit=" + std::to_string(0.02 * std::stod(f)));
+}
+
 nlohmann::json run(Mode mode, const std::vector<std::string>& sets, const std::string& out, std::uint64_t seed = 1) {
   Config c;
   c.set("render.enabled=false");
+  scale_time_budget(c);
   for (const auto& s : sets) c.set(s);
   return spray_run(c, mode, seed, out);
 }

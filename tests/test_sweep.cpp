@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 std::string write_sweep(const std::string& name, const std::string& text) {
   const fs::path dir = fs::temp_directory_path() / "sabench_test_sweep";
   fs::create_directories(dir);
-  const std::string path = (dir / (name + ".toml")).string();
+  std::string path = (dir / (name + ".toml")).string();
   std::ofstream(path) << text;
   return path;
 }

@@ -157,8 +157,8 @@ expect "--shard '3/2': expected I/N" -- "$sabench" sweep "$tmp/tiny.toml" --shar
 expect "--shard '1-2': expected I/N" -- "$sabench" sweep "$tmp/tiny.toml" --shard 1-2 --out "$tmp/x5"
 expect "sweep file '$tmp/none.toml': no such file" -- "$sabench" sweep "$tmp/none.toml" --out "$tmp/x6"
 expect "unknown key 'operator.pionts'" -- "$sabench" sweep "$tmp/badkey.toml" --out "$tmp/x7"
-for d in x1 x2 x3 x4 x5 x6; do [ ! -e "$tmp/$d" ] || fail "$d was written"; done
-[ -z "$(ls "$tmp"/x7/runs 2>/dev/null | grep -v '\.json$')" ] || fail "a run directory was written for a bad config key"
+# x7: the sweep made the directory, its run refused the config key: the directory goes again.
+for d in x1 x2 x3 x4 x5 x6 x7; do [ ! -e "$tmp/$d" ] || fail "$d was written"; done
 
 echo "$failures failure(s)"
 [ "$failures" -eq 0 ]

@@ -17,7 +17,8 @@ void mujoco_warning(const char* msg) { std::fprintf(stderr, "sabench: MuJoCo war
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// A function try block: nothing escapes main (an exception there would end in std::terminate).
+int main(int argc, char** argv) try {
   mju_user_error = mujoco_error;
   mju_user_warning = mujoco_warning;
 
@@ -43,4 +44,10 @@ int main(int argc, char** argv) {
     return sa::kExitRuntime;
   }
   return sa::kExitOk;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "sabench: error: %s\n", e.what());
+  return sa::kExitRuntime;
+} catch (...) {
+  std::fprintf(stderr, "sabench: error: an unknown exception\n");
+  return sa::kExitRuntime;
 }

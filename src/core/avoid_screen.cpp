@@ -47,4 +47,59 @@ std::span<const Vec3> AvoidScreen::select(const History& e, double r, const Vec7
   return kept_;
 }
 
+namespace {
+
+// Distance from being active, m, within which a point joins the working set: a third of the
+// default radius and more than the aim point moves in a cycle (4 mm at 0.2 m/s), so a re-solve is
+// rare. A failed solve ends the rounds (the cycle then sends the clamped iterate, as always).
+constexpr double kNear = 0.01;
+
+}  // namespace
+
+int AvoidWorkingSet::add_near(const EffFrame& f) {
+  const double near = avoid_.r + kNear;
+  const auto points = history_->points();
+  const auto d = [&](const Vec3& e) {
+    const Vec3 pe = f.R.transpose() * (e - f.o);
+    return std::hypot(pe.x(), pe.y());
+  };
+  const size_t before = index_.size();
+  int violated = 0;
+  history_->grid().for_each_cell([&](const Vec3& c, double h, std::span<const int> cell) {
+    if (d(c) - h >= near + kRoundoff) return;
+    for (int i : cell) {
+      const double di = d(points[i]);
+      if (di >= near || std::binary_search(index_.begin(), index_.begin() + static_cast<long>(before), i)) continue;
+      index_.push_back(i);
+      violated += di < avoid_.r;
+    }
+  });
+  std::sort(index_.begin(), index_.end());  // history order, as the full set's rows
+  return violated;
+}
+
+SolveStats AvoidWorkingSet::solve(Problem& p, Vec7& x) {
+  if (!history_) return backend_->solve(p, x);  // no history given: avoid.points as they are
+  index_.clear();
+  // The frame at the warm start, without avoid rows.
+  avoid_.points = {};
+  p.prepare();
+  p.eval(x.cwiseMax(p.lo()).cwiseMin(p.hi()));
+  add_near(p.frame());
+  SolveStats total;
+  for (rounds_ = 1;; ++rounds_) {
+    work_.clear();
+    for (int i : index_) work_.push_back(history_->points()[static_cast<size_t>(i)]);
+    avoid_.points = work_;
+    const SolveStats s = backend_->solve(p, x);  // leaves p evaluated at x
+    total.iterations += s.iterations;
+    total.ok = s.ok;
+    total.status = s.status;
+    total.cost = s.cost;
+    total.violation = s.violation;
+    if (!s.ok || add_near(p.frame()) == 0) break;
+  }
+  return total;
+}
+
 }  // namespace sa

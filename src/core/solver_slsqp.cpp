@@ -1,14 +1,19 @@
 // NLopt LD_SLSQP backend (Debian's NLopt 2.7.1): a dense SQP method with a BFGS Hessian, like the
 // SNOPT the paper used. Primal warm start only (NLopt has no dual or Hessian warm start).
 //
-// Scaling: SLSQP starts every solve from the identity as its Hessian estimate, while the spray
-// costs have Gauss-Newton curvatures from about 1 to 1e5 per joint: its first QP steps are then far
-// off and, with an active avoid constraint, it crawls (74 evaluations and a roundoff-limited stop
-// on the 5-point reference cycle, tests/test_solvers.cpp). So it solves in y = s .* x with s_i the
-// power of two nearest sqrt(H_ii), H the problem's Gauss-Newton Hessian at the warm start: its
-// identity start is then diag(H) in x, the curvature information Ipopt gets from the same problem.
-// Powers of two are exact in floating point, so x = y ./ s reproduces the iterates bit for bit
-// and the problem, its derivatives and the warm start stay the same.
+// Variables: SLSQP starts every solve from the identity as its Hessian estimate, while the spray
+// costs have Gauss-Newton curvatures from about 1 to 1e5 per joint and strongly coupled joints: its
+// first QP steps are then far off (74 evaluations and a roundoff-limited stop on the 5-point
+// constraint reference cycle, tests/test_solvers.cpp, in plain x; 14-16 a cycle with a diagonal
+// scaling). So it solves in y with x = x0 + T y, T = L^-T and L L^T = H the problem's Gauss-Newton
+// Hessian at the warm start x0: its identity start is then exactly H in x, the curvature Ipopt
+// gets from the same problem, and its first step the Gauss-Newton step. The box lo <= x <= hi is
+// no box in y: it enters as 14 linear rows after the problem's constraints (SLSQP's QP treats its
+// own bounds as such rows anyway), and y is unbounded. Linear rows are linearised exactly, so
+// iterates keep the box to rounding; the result is clamped into it. Per cycle (callgrind,
+// modulation at 10^4 points): 1.34 M instructions before, 0.48 M; kinematics 36% of it, SLSQP's
+// least-squares QP 45%.
+// If H is not positive definite (no smoothing or nominal term), T falls back to diag(H)^-1/2.
 //
 // Mapping of the shared limits and options:
 //  - solver.max_iter -> maxeval. SLSQP counts objective evaluations (one per SQP iteration plus
@@ -26,6 +31,7 @@
 #include <cmath>
 #include <set>
 
+#include <Eigen/Cholesky>
 #include <nlopt.h>
 
 #include "core/solver.hpp"
@@ -79,28 +85,29 @@ class SlsqpSolver final : public Solver {
   SolveStats solve(Problem& p, Vec7& x) override {
     p.prepare();
     p_ = &p;
-    set_constraints(p.n_constraints());
-    const Vec7 x0 = x.cwiseMax(p.lo()).cwiseMin(p.hi());
-    p.eval(x0);  // the first evaluation SLSQP asks for: cached, so free
-    for (int i = 0; i < kArmDof; ++i) {
-      const double h = p.hessian()(i, i);
-      scale_[i] = h > 0 && std::isfinite(h) ? std::exp2(std::round(0.5 * std::log2(h))) : 1.0;
-    }
-    const Vec7 lo = p.lo().cwiseProduct(scale_), hi = p.hi().cwiseProduct(scale_);
-    nlopt_set_lower_bounds(opt_, lo.data());
-    nlopt_set_upper_bounds(opt_, hi.data());
-    const Vec7 xtol_abs = xtol_abs_ * scale_;  // slsqp.xtol_abs is in rad, the steps are in y
+    set_constraints(p.n_constraints() + 2 * kArmDof);
+    x0_ = x.cwiseMax(p.lo()).cwiseMin(p.hi());
+    p.eval(x0_);  // the first evaluation SLSQP asks for: cached, so free
+    set_transform(p.hessian());
+    // No bounds on y (the box is in the rows): SLSQP skips infinite bounds in its QP.
+    nlopt_set_lower_bounds1(opt_, -HUGE_VAL);
+    nlopt_set_upper_bounds1(opt_, HUGE_VAL);
+    // slsqp.xtol_abs is in rad; a step dy moves x by T dy, |T dy|_i <= sum_j |T_ij| |dy_j|, so
+    // dy_j below xtol_abs / max_i |T_ij| keeps every joint's step below it.
+    const Vec7 xtol_abs = xtol_abs_ / T_.cwiseAbs().colwise().maxCoeff().array();
     nlopt_set_xtol_abs(opt_, xtol_abs.data());
-    Vec7 ys = x0.cwiseProduct(scale_);
+    Vec7 y = Vec7::Zero();
     timed_out_ = false;
     wall_start_ = std::chrono::steady_clock::now();
     cpu_start_ = thread_cpu_seconds();
     double f = 0;
-    const nlopt_result r = nlopt_optimize(opt_, ys.data(), &f);
+    const nlopt_result r = nlopt_optimize(opt_, y.data(), &f);
 
     SolveStats s;
     s.iterations = nlopt_get_numevals(opt_);
-    x = ys.cwiseQuotient(scale_);  // NLopt's best point (the start point if it never got a finite one)
+    // NLopt's best point (the start point if it never got a finite one), into the box it keeps to
+    // rounding.
+    x = to_x(y).cwiseMax(p.lo()).cwiseMin(p.hi());
     p.eval(x);
     s.cost = p.cost();
     s.violation = p.violation();
@@ -138,26 +145,47 @@ class SlsqpSolver final : public Solver {
     m_ = m;
   }
 
+  // T = L^-T from H = L L^T, or the diagonal fallback (see the top).
+  void set_transform(const Mat7& H) {
+    const Eigen::LLT<Mat7> llt(H);
+    if (llt.info() == Eigen::Success && H.allFinite()) {
+      T_ = llt.matrixU().solve(Mat7::Identity());
+      return;
+    }
+    T_ = H.diagonal().unaryExpr([](double h) { return h > 0 && std::isfinite(h) ? 1 / std::sqrt(h) : 1.0; }).asDiagonal();
+  }
+  Vec7 to_x(const double* y) const { return x0_ + T_ * Eigen::Map<const Vec7>(y); }
+  Vec7 to_x(const Vec7& y) const { return to_x(y.data()); }
+
   // SLSQP evaluates the objective first at every iterate, then the constraints at the same x:
   // Problem::eval does the work once, the constraint callback reads its cache.
-  // In y = s .* x (see the top): d/dy = (d/dx) ./ s.
-  static double objective(unsigned, const double* ys, double* grad, void* data) {
+  // In y (see the top): d/dy = T^T d/dx.
+  static double objective(unsigned, const double* y, double* grad, void* data) {
     auto& self = *static_cast<SlsqpSolver*>(data);
     Problem& p = *self.p_;
-    p.eval(Eigen::Map<const Vec7>(ys).cwiseQuotient(self.scale_));
-    if (grad) Eigen::Map<Vec7>{grad} = p.gradient().cwiseQuotient(self.scale_);
+    p.eval(self.to_x(y));
+    if (grad) Eigen::Map<Vec7>{grad}.noalias() = self.T_.transpose() * p.gradient();
     self.check_deadline();
     return p.cost();
   }
 
-  static void constraints(unsigned m, double* result, unsigned, const double* ys, double* grad, void* data) {
+  // Rows: the problem's m constraints, then lo - x <= 0 and x - hi <= 0.
+  static void constraints(unsigned rows, double* result, unsigned, const double* y, double* grad, void* data) {
     auto& self = *static_cast<SlsqpSolver*>(data);
     Problem& p = *self.p_;
-    p.eval(Eigen::Map<const Vec7>(ys).cwiseQuotient(self.scale_));
-    const auto rows = static_cast<Eigen::Index>(m);
-    Eigen::Map<VecX>{result, rows} = p.g();
-    if (grad)  // row-major m x 7, as NLopt wants
-      Eigen::Map<TermJac>{grad, rows, kArmDof} = p.g_jac() * self.scale_.cwiseInverse().asDiagonal();
+    const Vec7 x = self.to_x(y);
+    p.eval(x);
+    const Eigen::Index m = static_cast<Eigen::Index>(rows) - 2 * kArmDof;
+    Eigen::Map<VecX> c{result, static_cast<Eigen::Index>(rows)};
+    c.head(m) = p.g();
+    c.segment<kArmDof>(m) = p.lo() - x;
+    c.tail<kArmDof>() = x - p.hi();
+    if (grad) {  // row-major rows x 7, as NLopt wants
+      Eigen::Map<TermJac> J{grad, static_cast<Eigen::Index>(rows), kArmDof};
+      J.topRows(m).noalias() = p.g_jac() * self.T_;
+      J.middleRows<kArmDof>(m) = -self.T_;
+      J.bottomRows<kArmDof>() = self.T_;
+    }
   }
 
   // Thread CPU time never exceeds the wall time elapsed, so the thread-CPU clock (a syscall,
@@ -175,7 +203,8 @@ class SlsqpSolver final : public Solver {
   int m_ = 0;                // rows of the constraint currently added to opt_
   std::vector<double> tol_;  // per-row feasibility tolerances, capacity >= m_
   Problem* p_ = nullptr;
-  Vec7 scale_ = Vec7::Ones();  // s: y = s .* x, powers of two
+  Vec7 x0_ = Vec7::Zero();  // the warm start, x at y = 0
+  Mat7 T_ = Mat7::Identity();  // x = x0 + T y
   std::chrono::steady_clock::time_point wall_start_;
   double cpu_start_ = 0;
   bool timed_out_ = false;

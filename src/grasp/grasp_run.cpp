@@ -116,6 +116,9 @@ GraspEnv::GraspEnv(const GraspOptions& o, Config& c)
     : o_(o), m_(scene_load(o.scene)), scene_(grasp_scene_make(m_.get())), arm_(arm_make(m_.get())) {
   home_ = arm_home(m_.get(), arm_);
   task_ = std::make_unique<GraspTask>(arm_, scene_.tcp_site, home_, c);
+  // A solve cut short by the thread-CPU time limit ends wherever the CPU got to: the trial would
+  // depend on the machine's load. The grasp run is limited by iterations only (solver.max_iter).
+  if (!c.has("solver.time_limit")) c.set("solver.time_limit=1e9");
   solver_ = solver_make(c);
   const std::vector<int> all = object_order(scene_, o.order);
   if (o.n_objects > static_cast<int>(all.size()))
@@ -143,6 +146,7 @@ GraspTrial::GraspTrial(GraspEnv& env, CommandSource& src, int trial, std::uint64
   R_home_ = arm_site_rot(kin_, s_.tcp_site);
   yaw_ref_ = gripper_yaw(R_home_);
   view_.objects.resize(s_.objects.size());
+  view_.object_rot.resize(s_.objects.size());
   view_.placed.assign(s_.objects.size(), 0);
   for (const char* g : {"gripper_a_tip", "gripper_b_tip", "gripper_c_tip", "gripper_palm"})
     probe_geoms_.push_back(scene_id(env.model(), mjOBJ_GEOM, g));
@@ -206,7 +210,8 @@ void GraspTrial::finish(const std::string& reason) {
   r_.stop_reason = reason;
   r_.sim_time = d_->time;
   r_.completed = reason == "completed";
-  r_.completion_time = d_->time;
+  // A trial that did not finish counts with the time limit, however it ended.
+  r_.completion_time = r_.completed ? d_->time : env_.options().time_limit;
   const double n = std::max(1, r_.cycles);
   r_.iterations_mean = iter_sum_ / n;
   r_.setup_s_mean = setup_sum_ / n;
@@ -231,7 +236,11 @@ bool GraspTrial::step() {
   // What the operator sees.
   view_.t = t;
   view_.tcp = phi;
-  for (std::size_t k = 0; k < s_.objects.size(); ++k) view_.objects[k] = object_pos(s_, d_.get(), static_cast<int>(k));
+  view_.tcp_yaw = gripper_yaw(R_now);
+  for (std::size_t k = 0; k < s_.objects.size(); ++k) {
+    view_.objects[k] = object_pos(s_, d_.get(), static_cast<int>(k));
+    view_.object_rot[k] = object_rot(s_, d_.get(), static_cast<int>(k));
+  }
   const int target = src_.target();
   double clearance = map_.clearance(phi, target, o.probe_far);
   for (int g : probe_geoms_)

@@ -129,6 +129,14 @@ Mat3 gripper_down(double yaw) {
 
 double gripper_yaw(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
+double grasp_misalignment(const GraspObject& o, const Mat3& R_obj, double yaw_gripper) {
+  if (o.cylinder) return 0;
+  const bool across_y = o.half.y() < o.half.x() - 1e-6;
+  const Vec3 axis = R_obj.col(across_y ? 1 : 0);
+  const double period = std::abs(o.half.x() - o.half.y()) < 1e-6 ? M_PI / 2 : M_PI;
+  return std::abs(std::remainder(yaw_gripper - std::atan2(axis.y(), axis.x()), period));
+}
+
 Mat3 grasp_rotation(const GraspObject& o, const Mat3& R_obj, double yaw_now, double yaw_home) {
   if (o.cylinder) return gripper_down(yaw_now);
   // Closing direction across the narrower side: along the object axis with the smaller half

@@ -54,6 +54,10 @@ int object_of_geom(const GraspScene& s, int g);
 // chosen among the symmetric ones within 3/4 pi of yaw_home as the one nearest to yaw_now (the
 // least rotation); a cylinder keeps yaw_now.
 Mat3 grasp_rotation(const GraspObject& o, const Mat3& R_obj, double yaw_now, double yaw_home);
+// How far the fingers' closing direction (gripper x, at yaw_gripper) is turned from the narrow
+// side of object k, modulo the object's symmetry: 0 for a cylinder, at most pi/4 for a square box
+// and pi/2 for a rectangle.
+double grasp_misalignment(const GraspObject& o, const Mat3& R_obj, double yaw_gripper);
 // R_goal, or the rotation max_angle from R_now towards it (about the same axis) when it is
 // farther: the orientation goal of one cycle.
 Mat3 rotation_step(const Mat3& R_now, const Mat3& R_goal, double max_angle);

@@ -18,6 +18,7 @@ OperatorParams operator_params_from_config(Config& c) {
   p.k_fitts = c.get(k + "k_fitts", p.k_fitts, kPositive);
   p.tau_steer = c.get(k + "tau_steer", p.tau_steer, kPositive);
   p.c_climb = c.get(k + "c_climb", p.c_climb, kNonNegative);
+  p.tol_grasp = c.get(k + "tol_grasp", p.tol_grasp, kPositive);
   p.tol_fine = c.get(k + "tol_fine", p.tol_fine, kPositive);
   p.tol_coarse = c.get(k + "tol_coarse", p.tol_coarse, kPositive);
   p.approach_height = c.get(k + "approach_height", p.approach_height, kPositive);
@@ -68,6 +69,13 @@ Vec3 OperatorModel::velocity_to(const Vec3& from, const Vec3& goal, double clear
   const double n = v.norm();
   if (n > cap) v *= cap / n;
   return v;
+}
+
+double OperatorModel::grasp_tolerance(const OperatorView& v) const {
+  const GraspObject& o = s_.objects[target_];
+  const double psi = grasp_misalignment(o, v.object_rot[target_], v.tcp_yaw);
+  const double a = std::min(o.half.x(), o.half.y()), b = std::max(o.half.x(), o.half.y());
+  return std::max(p_.tol_fine, p_.tol_grasp - (a * std::cos(psi) + b * std::sin(psi) - a));
 }
 
 void OperatorModel::next_object(const OperatorView& v) {
@@ -151,14 +159,14 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
       // Moving sideways close to something: go up as well (the operator's own avoidance).
       if (clearance < p_.c_climb) v.z() = std::max(v.z(), p_.v_max * (1 - clearance / p_.c_climb));
       const Vec3 e = goal - tcp;
-      if (e.head<2>().norm() < p_.tol_fine && std::abs(e.z()) < p_.tol_coarse) enter(Phase::Descend);
+      if (e.head<2>().norm() < grasp_tolerance(view) && std::abs(e.z()) < p_.tol_coarse) enter(Phase::Descend);
       break;
     }
     case Phase::Descend: {
       grip_ = false;
       const Vec3 goal = perceived_object(view, target_) + Vec3(0, 0, p_.grasp_offset);
       v = velocity_to(tcp, goal, std::max(clearance, 0.02));
-      if ((goal - tcp).norm() < p_.tol_fine) {
+      if ((goal - tcp).norm() < grasp_tolerance(view)) {
         enter(Phase::Close);
         ++attempts_;
         ++attempts_total_;
@@ -217,7 +225,7 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
   c.grip = grip_;
   if (phase_ != Phase::Done) to_stick(v, c);
   if (fifo_.empty()) return c;
-  const OperatorCommand out = fifo_[fifo_head_];
+  OperatorCommand out = fifo_[fifo_head_];
   fifo_[fifo_head_] = c;
   fifo_head_ = (fifo_head_ + 1) % fifo_.size();
   return out;

@@ -15,6 +15,10 @@
 //     error (an exponential approach reaches a target of width W from distance D in
 //     ln(D/W)/k_fitts, i.e. Fitts' MT = b log2(2D/W) with b = ln 2 / k_fitts); capped by the
 //     steering law near obstacles, |v| <= clearance / tau_steer; and by v_max.
+//     W over an object is what the grasp leaves for the position error as the operator sees
+//     it: tol_grasp with the fingers across the object's narrow side, less what a box turned
+//     by psi in the gripper sticks out (a cos psi + b sin psi - a, half extents a <= b), at least
+//     tol_fine. Whoever turns the gripper (the operator cannot; the assistance may) widens W.
 //     Near something (clearance < c_climb) while moving sideways, the operator also climbs.
 //  4. Gamepad: the velocity becomes stick deflections (v / v_max per axis), with signal-
 //     dependent motor noise (sigma_motor |a| + sigma_tremor), saturation at 1 and a dead zone.
@@ -41,12 +45,13 @@ struct OperatorParams {
   double k_fitts = 3.0;        // 1/s, closed-loop gain (b = ln 2 / k = 0.23 s/bit)
   double tau_steer = 0.3;      // s: |v| <= clearance / tau_steer
   double c_climb = 0.05;       // m: closer than this while moving sideways, climb
-  double tol_fine = 0.006;     // m, alignment above an object before coming down (target width / 2)
+  double tol_grasp = 0.01;     // m, lateral error the grasp tolerates, fingers across the narrow side
+  double tol_fine = 0.003;     // m, the finest alignment the operator aims for
   double tol_coarse = 0.03;    // m, for waypoints in free space (above the bin, above an object)
   double approach_height = 0.14;  // m of the tcp above the object's centre before coming down
   double grasp_offset = 0.006;    // m of the tcp above the object's centre when closing
   double carry_height = 0.22;     // m of the tcp above the table while carrying
-  double release_height = 0.14;   // m of the tcp above the bin's rim when opening
+  double release_height = 0.08;   // m of the tcp above the bin's rim when opening: lowered in, not dropped
   double close_time = 0.6;     // s the operator waits after pressing close
   double open_time = 0.4;      // s after opening
   double lift_check = 0.05;    // m of lift after which the operator checks the object came along
@@ -65,6 +70,8 @@ struct OperatorView {
   // Clearance of the gripper to the nearest mapped surface other than object `target`.
   // Filled by the caller for the current target (see OperatorModel::target()).
   double clearance = 1.0;
+  double tcp_yaw = 0;            // gripper yaw (closing direction), world z
+  std::vector<Mat3> object_rot;  // object orientations
 };
 
 struct OperatorCommand {
@@ -93,6 +100,7 @@ class OperatorModel {
  private:
   Vec3 perceived_object(const OperatorView& v, int k);
   Vec3 velocity_to(const Vec3& from, const Vec3& goal, double clearance) const;
+  double grasp_tolerance(const OperatorView& v) const;
   void next_object(const OperatorView& v);
   void retry_or_next(const OperatorView& v);
   void to_stick(const Vec3& v, OperatorCommand& c);

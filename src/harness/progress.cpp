@@ -30,7 +30,7 @@ void Progress::update(int done, int failed, int running) {
   const double elapsed = now_s() - start_;
   const double rate = elapsed > 0 ? done / elapsed : 0;  // runs per second this session
   const int width = 24;
-  const int filled = total_ ? done * width / total_ : width;
+  const int filled = done * width / total_;  // total_ > 0 here
   std::string bar(static_cast<size_t>(filled), '#');
   bar.resize(width, '.');
   char buf[256];

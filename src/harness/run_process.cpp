@@ -34,6 +34,7 @@ pid_t child_start(const std::vector<std::string>& argv, const std::string& log_p
   // Everything the child needs is prepared before fork: after it, in a threaded parent, only
   // async-signal-safe calls are allowed until exec.
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const int log = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

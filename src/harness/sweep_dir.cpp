@@ -1,12 +1,11 @@
 #include "harness/sweep_dir.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 
 #include "harness/atomic_file.hpp"
 #include "util/error.hpp"
+#include "util/output_dir.hpp"
 
 namespace sa {
 
@@ -20,33 +19,6 @@ std::optional<nlohmann::json> read_json(const std::string& path) {
   auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) return std::nullopt;
   return j;
-}
-
-// Whether pid is a live process. A zombie is not: a child of a killed sweep is reparented, and
-// in a container nobody may ever reap it.
-bool process_running(int pid) {
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  if (!std::getline(stat, line)) return false;
-  const auto paren = line.rfind(')');  // "pid (comm) S ...": comm may hold spaces
-  return paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] != 'Z';
-}
-
-// A sweep killed with SIGKILL cannot discard its children's work: they die (PR_SET_PDEATHSIG)
-// leaving OutputDir's hidden ".ID.partial-PID" / ".ID.old-PID" siblings. Removes those whose
-// process is gone, so a rerun starts clean.
-void remove_stale_partials(const std::string& dir) {
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(fs::path(dir) / "runs", ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.empty() || name.front() != '.') continue;
-    const auto dash = name.rfind('-');
-    const bool ours = name.find(".partial-") != std::string::npos || name.find(".old-") != std::string::npos;
-    if (!ours || dash == std::string::npos) continue;
-    const int pid = std::atoi(name.c_str() + dash + 1);
-    if (pid > 0 && process_running(pid)) continue;
-    fs::remove_all(e.path(), ec);
-  }
 }
 
 }  // namespace
@@ -67,7 +39,10 @@ void sweep_dir_open(const std::string& dir, const SweepFile& s, int n_runs, bool
                        " now has hash " + s.hash +
                        ". Results of two sweep definitions are never mixed: pass another --out, or --fresh to "
                        "discard the old results");
-    remove_stale_partials(dir);
+    // A sweep killed with SIGKILL cannot discard its children's work: they die (PR_SET_PDEATHSIG)
+    // leaving OutputDir's hidden ".ID.partial-PID" / ".ID.old-PID" siblings: removed so a rerun
+    // starts clean.
+    output_dir_remove_stale(dir + "/runs");
     return;
   }
   fs::create_directories(fs::path(dir) / "runs", ec);
@@ -106,7 +81,7 @@ std::vector<nlohmann::json> run_records(const std::string& dir) {
   std::vector<nlohmann::json> out;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(fs::path(dir) / "runs", ec)) {
-    const auto p = e.path();
+    const auto& p = e.path();
     if (p.extension() != ".json" || p.filename().string().front() == '.') continue;
     auto rec = read_json(p.string());
     if (!rec || !rec->contains("index") || !rec->contains("key")) continue;

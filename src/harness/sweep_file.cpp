@@ -10,6 +10,7 @@
 
 #include "harness/atomic_file.hpp"
 #include "harness/hash.hpp"
+#include "util/config.hpp"
 #include "util/error.hpp"
 
 namespace sa {
@@ -23,7 +24,7 @@ const std::vector<std::string> kTopKeys{"experiment", "description", "config", "
 
 class Parser {
  public:
-  Parser(std::string path) : path_(std::move(path)) {}
+  explicit Parser(std::string path) : path_(std::move(path)) {}
 
   [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
     std::string where = path_;
@@ -134,8 +135,10 @@ SweepFile sweep_file_load(const std::string& path, bool quick) {
   Parser p(path);
   if (!fs::is_regular_file(path)) throw InputError("sweep file '" + path + "': no such file");
   toml::table root;
+  const std::string text = read_text(path);
+  toml_refuse_unsafe(text, path);
   try {
-    root = toml::parse_file(path);
+    root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
                      std::string(e.description()));

@@ -89,6 +89,7 @@ SweepOutcome sweep_run(const SweepFile& s, const SweepOptions& o) {
   SweepOutcome out;
   const std::vector<RunSpec> runs = sweep_runs(s);
   out.total = static_cast<int>(runs.size());
+  const bool created = !fs::exists(o.out);
   sweep_dir_open(o.out, s, out.total, o.fresh);
 
   std::vector<const RunSpec*> pending;
@@ -206,6 +207,13 @@ SweepOutcome sweep_run(const SweepFile& s, const SweepOptions& o) {
   out.stopped = stopped;
   out.discarded = discarded;
   out.signal = g_signal;
+  if (!out.usage_error.empty() && created && done == 0) {
+    // Exit 2 writes nothing: a directory this sweep made for runs that all refused their config goes.
+    std::error_code ec;
+    fs::remove_all(o.out, ec);
+    out.wall_s = now_s() - t0;
+    return out;
+  }
   sweep_results_write(o.out);
   out.wall_s = now_s() - t0;
   return out;

@@ -87,8 +87,8 @@ JobResult run_job(const SprayJob& job, Config& c, std::uint64_t seed) {
 
   // Built per job so repetitions start equal: fresh warm start, history and deposit.
   Config cfg = c;  // a copy: the keys were read and checked by read_job
-  auto solver = solver_make(cfg);
   SprayTask task(job.arm, job.nozzle, job.mode, job.home, job.standoff, cfg);
+  auto solver = task.solver(solver_make(cfg));
   History history(job.delay, job.mod.cutoff);
   task.avoid.points = history.points();
   res.deposition = std::make_unique<Deposition>(job.wall, task.gaze_at.psi, job.dep);
@@ -152,7 +152,9 @@ JobResult run_job(const SprayJob& job, Config& c, std::uint64_t seed) {
       actuate_arm(job.arm, d, x_t + qd * (s * m->opt.timestep), qd);
       mj_step(m, d);
     }
-    mj_forward(m, d);  // poses of the new state, for the next cycle and the deposit
+    // Poses of the new state, for the next cycle (ray cast, nozzle pose) and the deposit: only
+    // kinematics; the next mj_step recomputes the rest (a full mj_forward here was 8% of a job).
+    mj_kinematics(m, d);
     x_t = cmd.x;
     row.tracking_error = (arm_q(job.arm, d) - cmd.x).cwiseAbs().maxCoeff();
 
@@ -171,6 +173,7 @@ JobResult run_job(const SprayJob& job, Config& c, std::uint64_t seed) {
       break;
     }
   }
+  mj_forward(m, d);  // the whole state at the end (the scene image, the caller)
   return res;
 }
 

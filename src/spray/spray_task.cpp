@@ -29,12 +29,25 @@ SprayTask::SprayTask(const Arm& arm, int nozzle_site, Mode mode, const Vec7& x_h
   problem.add_constraint(gaze_at);
   // Screening gives the full set's solution at a cost that follows the points near the arm, not
   // the history (core/avoid_screen.hpp); "full" is the paper's form, for Fig. 7.
-  const bool screening = c.get("task.avoid_screening", std::string("reachable"), {"reachable", "full"}) == "reachable";
+  // "working_set" solves with the screened points near the axis first (AvoidWorkingSet), the same
+  // solution again with rows that stop growing with the history.
+  const std::string screening =
+      c.get("task.avoid_screening", std::string("working_set"), {"working_set", "reachable", "full"});
   if (mode == Mode::Constraint) problem.add_constraint(avoid);
-  if (mode == Mode::Constraint && screening) screen = std::make_unique<AvoidScreen>(arm, nozzle_site);
+  if (mode == Mode::Constraint && screening == "reachable") screen = std::make_unique<AvoidScreen>(arm, nozzle_site);
+  working_set = mode == Mode::Constraint && screening == "working_set";
+}
+
+std::unique_ptr<Solver> SprayTask::solver(std::unique_ptr<Solver> backend) {
+  if (!working_set) return backend;
+  auto w = std::make_unique<AvoidWorkingSet>(std::move(backend), avoid);
+  working_set_solver_ = w.get();
+  return w;
 }
 
 void SprayTask::set_avoid_points(const History& e, const Vec7& x_t) {
+  // The working set picks its rows in the solve; without its solver, all points (the same solution).
+  if (working_set_solver_) working_set_solver_->set_history(e);
   avoid.points = screen ? screen->select(e, avoid.r, x_t, problem.lo(), problem.hi()) : e.points();
 }
 

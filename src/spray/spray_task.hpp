@@ -7,8 +7,10 @@
 //   task.standoff                   delta*, m (default: the scene's spray_standoff)
 //   task.psi                        spray cone half-angle, rad (GazeAt)
 //   task.avoid_radius               r of AvoidLookAtSphere, m
-//   task.avoid_screening            "reachable" (only points that can become active this cycle,
-//                                   core/avoid_screen.hpp) or "full" (every point, the paper's form)
+//   task.avoid_screening            "working_set" (default: the points near the axis, re-solving
+//                                   if another is violated), "reachable" (only points that can
+//                                   become active this cycle; both core/avoid_screen.hpp) or
+//                                   "full" (every point, the paper's form)
 //   task.nominal = [7 angles]       x_n, rad (default: the scene's home posture)
 #include <memory>
 
@@ -39,6 +41,8 @@ struct SprayTask {
   AvoidLookAtSphere avoid;
   Problem problem;
   std::unique_ptr<AvoidScreen> screen;  // constraint mode with screening on, else null
+  bool working_set = false;             // constraint mode, task.avoid_screening = "working_set"
+  AvoidWorkingSet* working_set_solver_ = nullptr;  // made by solver(), owned by its caller
 
   // standoff and x_home are the defaults of task.standoff and task.nominal (from the scene).
   SprayTask(const Arm& arm, int nozzle_site, Mode mode, const Vec7& x_home, double standoff, Config& c);
@@ -51,6 +55,8 @@ struct SprayTask {
   // Setup phase, after the cycle's bounds are set: the points of e that enter as AvoidLookAtSphere
   // rows, from x_t (all of them without screening).
   void set_avoid_points(const History& e, const Vec7& x_t);
+  // The backend to solve this task with: wrapped in an AvoidWorkingSet if working_set.
+  std::unique_ptr<Solver> solver(std::unique_ptr<Solver> backend);
 };
 
 }  // namespace sa

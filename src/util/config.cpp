@@ -65,16 +65,23 @@ bool valid_utf8(const std::string& s) {
   return true;
 }
 
+}  // namespace
+
 // toml++ 3.3.0 (Debian bookworm) runs into __builtin_unreachable, undefined behaviour, when its
 // whitespace test meets most non-ASCII characters: anywhere outside a string or comment, and after
 // a line-ending backslash in a """ string (upstream marzer/tomlplusplus#190 and #295; found here by
-// fuzzing, e.g. "psi = 0.25 °"). Non-ASCII text is valid TOML only inside strings and comments, so
+// fuzzing, e.g. "psi = 0.25 °"), and inside a string glued to the token before it in a value
+// (a = 1."°", a = 0x'°': the parser reads on past the bad number). Non-ASCII text is valid TOML
+// only inside strings and comments, and a string in a value comes after whitespace or = [ , {, so
 // such a document is an error anyway: this finds the first byte that would reach the bug, and the
 // caller reports it instead of parsing. Returns 0 when the text is safe, else that byte's line.
 int toml_unsafe_line(const std::string& s) {
   enum { kNormal, kComment, kBasic, kLiteral, kMlBasic, kMlLiteral } st = kNormal;
   int line = 1;
   bool trimming = false;  // after a line-ending backslash in """: the parser skips whitespace
+  bool value = false;     // in a value (after '='), not in a key or table header
+  std::string nest;       // the '[' and '{' open in the value
+  bool glued = false;     // this string follows a token in a value: no non-ASCII in it
   // TOML's escapes: \b \t \n \f \r \" \\ \uXXXX \UXXXXXXXX (and \e, TOML 1.1).
   const auto valid_escape = [&](std::size_t i) {
     return i < s.size() && std::string_view("btnfr\"\\uUe").find(s[i]) != std::string_view::npos;
@@ -94,25 +101,44 @@ int toml_unsafe_line(const std::string& s) {
         if (c == '#') {
           st = kComment;
         } else if (c == '"' || c == '\'') {
+          glued = value && i > 0 && std::string_view(" \t\r\n=[,{").find(s[i - 1]) == std::string_view::npos;
           const bool multi = quotes(i, c) >= 3;
           st = c == '"' ? (multi ? kMlBasic : kBasic) : (multi ? kMlLiteral : kLiteral);
           if (multi) i += 2;
+        } else if (c == '=') {
+          value = true;
+        } else if (value && (c == '[' || c == '{')) {
+          nest.push_back(c);
+          value = c == '[';  // an inline table starts with a key
+        } else if (c == ',' && !nest.empty()) {
+          value = nest.back() == '[';
+        } else if ((c == ']' || c == '}') && !nest.empty()) {
+          nest.pop_back();
+          value = true;
+        } else if (c == '\n' && nest.empty()) {
+          value = false;
         }
         break;
       case kComment:
-        if (c == '\n') st = kNormal;
+        if (c == '\n') {
+          st = kNormal;
+          if (nest.empty()) value = false;
+        }
         break;
       case kBasic:
+        if (glued && !ascii) return line;
         // An invalid escape also reaches the bug (in the error path), and is an error anyway.
         if (c == '\\' && !valid_escape(i + 1)) return line;
         if (c == '\\' && i + 1 < s.size() && s[i + 1] != '\n') ++i;  // an escaped character
         else if (c == '"' || c == '\n') st = kNormal;
         break;
       case kLiteral:
+        if (glued && !ascii) return line;
         if (c == '\'' || c == '\n') st = kNormal;
         break;
       case kMlBasic:
       case kMlLiteral: {
+        if (glued && !ascii) return line;
         if (trimming) {
           if (c == ' ' || c == '\t' || c == '\r' || c == '\n') break;
           if (!ascii) return line;
@@ -138,6 +164,15 @@ int toml_unsafe_line(const std::string& s) {
   }
   return 0;
 }
+
+void toml_refuse_unsafe(const std::string& text, const std::string& path) {
+  if (const int line = toml_unsafe_line(text))
+    throw InputError(path + ":" + std::to_string(line) +
+                     ": TOML syntax error: a non-ASCII character outside a string or comment (or in a string "
+                     "right after another token), or an invalid escape");
+}
+
+namespace {
 
 std::string format_number(double v) {
   std::ostringstream os;
@@ -175,9 +210,7 @@ Config Config::load(const std::string& path) {
   Config c;
   c.file_ = path;
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (const int line = toml_unsafe_line(text))
-    throw InputError(path + ":" + std::to_string(line) +
-                     ": TOML syntax error: a non-ASCII character outside a string or comment, or an invalid escape");
+  toml_refuse_unsafe(text, path);
   try {
     c.root_ = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
@@ -333,7 +366,7 @@ std::string Config::get(const std::string& key, const char* fallback) {
 
 std::string Config::get(const std::string& key, const std::string& fallback,
                         const std::vector<std::string>& choices) {
-  const std::string v = get(key, fallback.c_str());
+  std::string v = get(key, fallback.c_str());
   for (const auto& c : choices)
     if (v == c) return v;
   std::string list;

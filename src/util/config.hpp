@@ -74,4 +74,12 @@ class Config {
   nlohmann::json used_ = nlohmann::json::object();
 };
 
+// toml++ 3.3.0 (Debian bookworm) reaches undefined behaviour (__builtin_unreachable) on some
+// invalid documents (non-ASCII text where TOML has none). toml_unsafe_line: 0 if text is safe to
+// parse, else the line of the first byte that would reach it. toml_refuse_unsafe: throws InputError
+// "PATH:LINE: TOML syntax error: ..." for such a text. Every TOML reader (Config::load, --set, sweep
+// files) checks before parsing.
+int toml_unsafe_line(const std::string& s);
+void toml_refuse_unsafe(const std::string& text, const std::string& path);
+
 }  // namespace sa

@@ -15,10 +15,17 @@ target_link_libraries(fuzz_config PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(fuzz_config PRIVATE ${SABENCH_FUZZ_FLAGS})
 target_link_options(fuzz_config PRIVATE ${SABENCH_FUZZ_FLAGS})
 
-# The parser's own file, instrumented here; the rest (OperatorModel, which command_source.cpp
-# refers to) comes from the library.
-add_executable(fuzz_command_log fuzz_command_log.cpp ${PROJECT_SOURCE_DIR}/src/grasp/command_source.cpp)
-target_link_libraries(fuzz_command_log PRIVATE sabench_lib)
+# The parser's own file and the few it links to (OperatorModel, which command_source.cpp refers
+# to, and what that needs), all instrumented here. Not the library: building this harness alone is
+# then a handful of files (scripts/fuzz in CI). A link error naming a new symbol: add its file.
+add_executable(fuzz_command_log fuzz_command_log.cpp
+  ${PROJECT_SOURCE_DIR}/src/grasp/command_source.cpp ${PROJECT_SOURCE_DIR}/src/grasp/operator_model.cpp
+  ${PROJECT_SOURCE_DIR}/src/grasp/grasp_scene.cpp ${PROJECT_SOURCE_DIR}/src/robot/scene.cpp
+  ${PROJECT_SOURCE_DIR}/src/util/config.cpp)
+target_include_directories(fuzz_command_log PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(fuzz_command_log PRIVATE SABENCH_SCENE_DIR="${SABENCH_SCENE_DIR}")
+target_link_libraries(fuzz_command_log PRIVATE mujoco::mujoco Eigen3::Eigen tomlplusplus::tomlplusplus
+  nlohmann_json::nlohmann_json)
 target_compile_options(fuzz_command_log PRIVATE ${SABENCH_FUZZ_FLAGS})
 target_link_options(fuzz_command_log PRIVATE ${SABENCH_FUZZ_FLAGS})
 

@@ -32,7 +32,7 @@ void read_everything(sa::Config& c) {
     try { const int v = c.get(key, 3, sa::Range{-5, 5}); check(v >= -5 && v <= 5); } catch (const sa::InputError&) {}
     try { c.get(key, true); } catch (const sa::InputError&) {}
     try { c.get(key, "text"); } catch (const sa::InputError&) {}
-    try { check(c.get(key, std::string("p"), {"p", "q"}) != ""); } catch (const sa::InputError&) {}
+    try { check(!c.get(key, std::string("p"), {"p", "q"}).empty()); } catch (const sa::InputError&) {}
     try {
       const auto v = c.get(key, std::vector<double>{1, 2, 3}, sa::kNonNegative, 3);
       check(v.size() == 3);
