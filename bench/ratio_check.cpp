@@ -16,7 +16,6 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <random>
 #include <string>
@@ -26,6 +25,7 @@
 #include "bench_scene.hpp"
 #include "core/modulation.hpp"
 #include "cycle_loop.hpp"
+#include "harness/atomic_file.hpp"
 
 namespace sa {
 namespace {
@@ -137,7 +137,9 @@ nlohmann::json measure() {
 }  // namespace
 }  // namespace sa
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   std::string write, check;
   double factor = 3;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -153,21 +155,30 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: sabench-ratios --write FILE | --check FILE [--factor F]\n");
     return 2;
   }
+  // Read the baseline before measuring, so a bad file fails in a second, not after the run.
+  nlohmann::json base;
+  if (!check.empty()) {
+    base = nlohmann::json::parse(sa::read_text(check), nullptr, false);
+    if (base.is_discarded() || !base.contains("ratios") || !base["ratios"].is_object()) {
+      std::fprintf(stderr, "sabench-ratios: %s: expected a JSON object with \"ratios\" (write one with --write)\n",
+                   check.c_str());
+      return 2;
+    }
+  }
   const nlohmann::json now = sa::measure();
   if (!write.empty()) {
-    std::ofstream(write) << now.dump(2) << "\n";
+    sa::write_text_atomic(write, now.dump(2) + "\n");
     std::printf("%s", now.dump(2).c_str());
     return 0;
   }
-  std::ifstream in(check);
-  if (!in) {
-    std::fprintf(stderr, "cannot read %s\n", check.c_str());
-    return 2;
-  }
-  const nlohmann::json base = nlohmann::json::parse(in);
   int bad = 0;
   for (const auto& [name, b] : base["ratios"].items()) {
-    if (!now["ratios"].contains(name)) continue;
+    // A guarded ratio that is no longer measured is a failure, not a silent pass.
+    if (!now["ratios"].contains(name) || !b.is_number()) {
+      std::printf("%-48s not measured or not a number in %s  MISSING\n", name.c_str(), check.c_str());
+      ++bad;
+      continue;
+    }
     const double r = now["ratios"][name].get<double>(), limit = factor * b.get<double>();
     const bool ok = r <= limit;
     bad += !ok;
@@ -175,4 +186,15 @@ int main(int argc, char** argv) {
                 ok ? "ok" : "REGRESSION");
   }
   return bad ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // a scene or file the measurement needs
+    std::fprintf(stderr, "sabench-ratios: %s\n", e.what());
+    return 1;
+  }
 }
