@@ -91,13 +91,10 @@ SolveStats AvoidWorkingSet::solve(Problem& p, Vec7& x) {
     work_.clear();
     for (int i : index_) work_.push_back(history_->points()[static_cast<size_t>(i)]);
     avoid_.points = work_;
-    const SolveStats s = backend_->solve(p, x);  // leaves p evaluated at x
-    total.iterations += s.iterations;
-    total.ok = s.ok;
-    total.status = s.status;
-    total.cost = s.cost;
-    total.violation = s.violation;
-    if (!s.ok || add_near(p.frame()) == 0) break;
+    const int before = total.iterations;
+    total = backend_->solve(p, x);  // the last round's outcome, leaves p evaluated at x
+    total.iterations += before;     // and every round's iterations
+    if (!total.ok || add_near(p.frame()) == 0) break;
   }
   return total;
 }

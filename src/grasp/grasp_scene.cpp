@@ -129,22 +129,32 @@ Mat3 gripper_down(double yaw) {
 
 double gripper_yaw(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
-double grasp_misalignment(const GraspObject& o, const Mat3& R_obj, double yaw_gripper) {
-  if (o.cylinder) return 0;
+namespace {
+
+// The yaw of a box's closing direction and its symmetry period: the closing direction runs across
+// the narrower side, along the object axis with the smaller half extent; a square box is
+// symmetric under quarter turns, a rectangle under half turns.
+struct GraspYaw {
+  double yaw0, period;
+};
+
+GraspYaw grasp_yaw(const GraspObject& o, const Mat3& R_obj) {
   const bool across_y = o.half.y() < o.half.x() - 1e-6;
   const Vec3 axis = R_obj.col(across_y ? 1 : 0);
-  const double period = std::abs(o.half.x() - o.half.y()) < 1e-6 ? M_PI / 2 : M_PI;
-  return std::abs(std::remainder(yaw_gripper - std::atan2(axis.y(), axis.x()), period));
+  return {std::atan2(axis.y(), axis.x()), std::abs(o.half.x() - o.half.y()) < 1e-6 ? M_PI / 2 : M_PI};
+}
+
+}  // namespace
+
+double grasp_misalignment(const GraspObject& o, const Mat3& R_obj, double yaw_gripper) {
+  if (o.cylinder) return 0;
+  const GraspYaw g = grasp_yaw(o, R_obj);
+  return std::abs(std::remainder(yaw_gripper - g.yaw0, g.period));
 }
 
 Mat3 grasp_rotation(const GraspObject& o, const Mat3& R_obj, double yaw_now, double yaw_home) {
   if (o.cylinder) return gripper_down(yaw_now);
-  // Closing direction across the narrower side: along the object axis with the smaller half
-  // extent. A square box is symmetric under quarter turns, a rectangle under half turns.
-  const bool across_y = o.half.y() < o.half.x() - 1e-6;
-  const Vec3 axis = R_obj.col(across_y ? 1 : 0);
-  const double yaw0 = std::atan2(axis.y(), axis.x());
-  const double period = std::abs(o.half.x() - o.half.y()) < 1e-6 ? M_PI / 2 : M_PI;
+  const auto [yaw0, period] = grasp_yaw(o, R_obj);
   // The least rotation from where the gripper is now: measuring from a fixed reference instead
   // can ask for a half turn when two symmetric grasps are equally far from it, and a half turn
   // of the goal makes the solver swing the whole arm. Only yaws within 3/4 pi of home are
