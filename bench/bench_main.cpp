@@ -10,12 +10,9 @@
 int main(int argc, char** argv) {
   std::vector<char*> rest{argv[0]};
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--set") == 0 && i + 1 < argc)
-      sa::bench_sets().push_back(argv[++i]);
-    else if (std::strncmp(argv[i], "--set=", 6) == 0)
-      sa::bench_sets().push_back(argv[i] + 6);
-    else
-      rest.push_back(argv[i]);
+    if (std::strcmp(argv[i], "--set") == 0 && i + 1 < argc) sa::bench_sets().push_back(argv[++i]);
+    else if (std::strncmp(argv[i], "--set=", 6) == 0) sa::bench_sets().push_back(argv[i] + 6);
+    else rest.push_back(argv[i]);
   }
   int n = static_cast<int>(rest.size());
   benchmark::Initialize(&n, rest.data());

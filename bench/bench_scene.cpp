@@ -73,4 +73,3 @@ Vec3 ga_history(History& e, int n, GaLayout layout) {
 }
 
 }  // namespace sa
-

@@ -85,9 +85,8 @@ class GraspCycleLoop {
  public:
   explicit GraspCycleLoop(double rho) {
     Config c;
-    for (const std::string& set :
-         {std::string("mode=\"modulation\""), std::string("solver.backend=\"slsqp\""), std::string("render.enabled=false"),
-          "task.rho.clearance=" + std::to_string(rho)})
+    for (const std::string& set : {std::string("mode=\"modulation\""), std::string("solver.backend=\"slsqp\""),
+                                   std::string("render.enabled=false"), "task.rho.clearance=" + std::to_string(rho)})
       c.set(set);
     for (const auto& s : bench_sets()) c.set(s);
     s_ = std::make_unique<Settings>(experiment_settings("grasp", c));

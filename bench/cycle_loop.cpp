@@ -21,10 +21,9 @@ std::vector<std::string> loop_sets(const CycleLoopOptions& o) {
   // within reach at every history size: this measures the cost of a cycle, not behaviour.
   std::vector<std::string> sets;
   if (!o.hessian.empty()) sets.push_back("solver.hessian=\"" + o.hessian + "\"");
-  for (std::string s :
-       {"solver.backend=\"" + o.backend + "\"", "task.avoid_screening=\"" + o.screening + "\"",
-          "modulation.beta_0=" + std::to_string(-0.05 / std::max(o.points, 1)),
-          "task.avoid_radius=" + std::to_string(o.binding ? default_job().avoid_radius : 0.03)})
+  for (std::string s : {"solver.backend=\"" + o.backend + "\"", "task.avoid_screening=\"" + o.screening + "\"",
+                        "modulation.beta_0=" + std::to_string(-0.05 / std::max(o.points, 1)),
+                        "task.avoid_radius=" + std::to_string(o.binding ? default_job().avoid_radius : 0.03)})
     sets.push_back(s);
   return sets;
 }
@@ -54,7 +53,8 @@ CycleLoop::CycleLoop(const CycleLoopOptions& o)
   } else {
     std::mt19937 rng(1);
     std::uniform_real_distribution<double> u(0, 1);
-    for (int i = 0; i < o.points; ++i) history_.add(center_ + (u(rng) - 0.5) * 0.4 * side_ - (0.06 + 0.1 * u(rng)) * up_);
+    for (int i = 0; i < o.points; ++i)
+      history_.add(center_ + (u(rng) - 0.5) * 0.4 * side_ - (0.06 + 0.1 * u(rng)) * up_);
   }
   task_->history_constraint()->set_history(history_);
   x_t_ = s.home;

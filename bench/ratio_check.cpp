@@ -137,13 +137,18 @@ nlohmann::json measure() {
         {c.mode, c.backend, *c.screening ? c.screening : "working_set", c.points, c.binding, c.hessian}, c.cycles);
     cyc[name] = r;
     ratios[name] = r.cycle_s / kin;
-    info[name] = {{"cycle_us", 1e6 * r.cycle_s}, {"iterations", r.iterations}, {"rows", r.rows}, {"active", r.active},
+    info[name] = {{"cycle_us", 1e6 * r.cycle_s},
+                  {"iterations", r.iterations},
+                  {"rows", r.rows},
+                  {"active", r.active},
                   {"failures", r.failures}};
   }
   for (const std::string b : {"ipopt", "slsqp"}) {
     const std::string c = "cycle/constraint/" + b;
-    ratios["constraint_full_over_screened/" + b + "/469"] = cyc[c + "/full/469"].cycle_s / cyc[c + "/reachable/469"].cycle_s;
-    ratios["constraint_full_over_working_set/" + b + "/469"] = cyc[c + "/full/469"].cycle_s / cyc[c + "/working_set/469"].cycle_s;
+    ratios["constraint_full_over_screened/" + b + "/469"] =
+        cyc[c + "/full/469"].cycle_s / cyc[c + "/reachable/469"].cycle_s;
+    ratios["constraint_full_over_working_set/" + b + "/469"] =
+        cyc[c + "/full/469"].cycle_s / cyc[c + "/working_set/469"].cycle_s;
     // Flatness: the working set's cycle from 469 to 10^4 points in the history.
     ratios["constraint_working_set/" + b + "/10000_over_469"] =
         cyc[c + "/working_set/10000"].cycle_s / cyc[c + "/working_set/469"].cycle_s;
@@ -171,8 +176,9 @@ nlohmann::json measure() {
   ratios["gA_fast_kernel_raster/1e5_over_1e3"] = measure_gA(Modulation::Beta::Kernel, 100000, GaLayout::Raster) /
                                                  measure_gA(Modulation::Beta::Kernel, 1000, GaLayout::Raster);
   nlohmann::json j;
-  j["what"] = "timing ratios measured in one run by build/sabench-ratios (bench/ratio_check.cpp); cycle/* are "
-              "median cycle times (thread CPU) in kinematics+Jacobian evaluations";
+  j["what"] =
+      "timing ratios measured in one run by build/sabench-ratios (bench/ratio_check.cpp); cycle/* are "
+      "median cycle times (thread CPU) in kinematics+Jacobian evaluations";
   j["ratios"] = ratios;
   j["info"] = info;  // absolute times and iterations of this run, for reading, never checked
   j["info"]["kinematics_jacobian_us"] = 1e6 * kin;

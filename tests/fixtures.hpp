@@ -149,7 +149,8 @@ class ArmTermFixture : public ::testing::Test {
     set_.spheres = spheres_;
     set_.shapes = shapes_;
     for (int i = 0; i < static_cast<int>(spheres_.size()); ++i)
-      for (int j = 0; j < 4; ++j) set_.pairs.push_back({i, j, i / 3, std::uniform_real_distribution<double>(0.0, d_act)(rng_)});
+      for (int j = 0; j < 4; ++j)
+        set_.pairs.push_back({i, j, i / 3, std::uniform_real_distribution<double>(0.0, d_act)(rng_)});
     set_.rows = 4;
   }
 
@@ -167,8 +168,8 @@ class ArmTermFixture : public ::testing::Test {
 // the clocks in csv if given.
 inline TrialResult grasp_short_trial(const std::string& mode, std::string* csv = nullptr) {
   Config c;
-  for (const std::string& set : {"mode=\"" + mode + "\"", std::string("task.objects=1"), std::string("run.time_limit=30"),
-                                 std::string("render.enabled=false")})
+  for (const std::string& set : {"mode=\"" + mode + "\"", std::string("task.objects=1"),
+                                 std::string("run.time_limit=30"), std::string("render.enabled=false")})
     c.set(set);
   Settings s = experiment_settings("grasp", c);
   const auto g = grasp_setup(s);

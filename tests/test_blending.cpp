@@ -27,9 +27,10 @@ TEST(Blending, ArbitrationIsTheFunctionOfItsVariantAndBlendsSteps) {
     const char* name;
     double c0, c1, alpha_max;
   };
-  for (const Variant v : {Variant{"margin", 0.4, -1, 0.5}, Variant{"timid", 0.5, 1.0, 0.5}, Variant{"aggressive", 0.0, 0.5, 1.0}}) {
-    auto arb = arbiter_make("blending", spray_with({std::string("blending.arbitration=\"") + v.name + "\"",
-                                                    "modulation.alpha_H=0.8"}));
+  for (const Variant v :
+       {Variant{"margin", 0.4, -1, 0.5}, Variant{"timid", 0.5, 1.0, 0.5}, Variant{"aggressive", 0.0, 0.5, 1.0}}) {
+    auto arb = arbiter_make(
+        "blending", spray_with({std::string("blending.arbitration=\"") + v.name + "\"", "modulation.alpha_H=0.8"}));
     for (double c : {0.0, 0.2, 0.39, 0.41, 0.5, 0.7, 0.9, 1.0}) {
       ArbiterIn in;
       in.phi = Vec3(0.3, 0, 0);
@@ -41,13 +42,13 @@ TEST(Blending, ArbitrationIsTheFunctionOfItsVariantAndBlendsSteps) {
       in.a.confidence = c;
       ArbiterOut out;
       arb->control(in, out);
-      const double alpha = v.c1 < 0 ? (c > v.c0 ? v.alpha_max : 0.0)
-                                     : v.alpha_max * std::clamp((c - v.c0) / (v.c1 - v.c0), 0.0, 1.0);
+      const double alpha =
+          v.c1 < 0 ? (c > v.c0 ? v.alpha_max : 0.0) : v.alpha_max * std::clamp((c - v.c0) / (v.c1 - v.c0), 0.0, 1.0);
       EXPECT_NEAR(out.alpha, alpha, 1e-12) << v.name << " c " << c;
       const Vec3 step = (1 - alpha) * (in.h - in.phi) + alpha * in.a.step;
       EXPECT_TRUE(out.u.isApprox(0.8 * step)) << v.name << " c " << c << ": " << out.u.transpose();
       EXPECT_TRUE((out.u - out.g_A).isApprox(0.8 * (in.h - in.phi)));  // the operator's part is g_H
-      EXPECT_LE(out.u.norm(), 0.8 * 0.004 + 1e-12);  // no longer than the longer of the two commands
+      EXPECT_LE(out.u.norm(), 0.8 * 0.004 + 1e-12);                    // no longer than the longer of the two commands
     }
   }
   // No prediction: direct control.
@@ -158,8 +159,8 @@ TEST(Blending, SprayJobCompletesActsAndDiffersFromDirect) {
   for (int i = 0; i < 2; ++i) {
     const std::string out = (fs::temp_directory_path() / (std::string("sabench_blend_spray_") + modes[i])).string();
     fs::remove_all(out);
-    Settings s = spray_with({std::string("mode=\"") + modes[i] + "\"", "blending.arbitration=\"aggressive\"",
-                             "render.enabled=false"});
+    Settings s = spray_with(
+        {std::string("mode=\"") + modes[i] + "\"", "blending.arbitration=\"aggressive\"", "render.enabled=false"});
     m[i] = experiment_run("spray", s, 1, out).metrics;
     fs::remove_all(out);
   }
@@ -182,7 +183,8 @@ TEST(Blending, GraspTrialCompletesActsAndDiffersFromDirect) {
   EXPECT_EQ(r[1].stop_reason, "completed");
   EXPECT_GT(r[1].activity["alpha_nonzero_cycles_fraction"].get<double>(), 0.2);
   EXPECT_GT(r[1].activity["prediction_maxent_correct_cycles_fraction"].get<double>(), 0.5);
-  EXPECT_LE(r[1].tally.onsets[kTable] + r[1].tally.onsets[kObstacle], r[0].tally.onsets[kTable] + r[0].tally.onsets[kObstacle]);
+  EXPECT_LE(r[1].tally.onsets[kTable] + r[1].tally.onsets[kObstacle],
+            r[0].tally.onsets[kTable] + r[0].tally.onsets[kObstacle]);
   EXPECT_NE(csv[0], csv[1]);
 }
 

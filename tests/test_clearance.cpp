@@ -39,8 +39,9 @@ double sampled_distance(const Shape& s, const Vec3& p) {
         for (double z : {-h, h}) best = std::min(best, (Vec3(rr * std::cos(ang), rr * std::sin(ang), z) - q).norm());
       }
     }
-  const bool inside = s.kind == Shape::Kind::Box ? (q.cwiseAbs().array() <= s.half.array()).all()
-                                                 : std::hypot(q.x(), q.y()) <= s.half.x() && std::abs(q.z()) <= s.half.z();
+  const bool inside = s.kind == Shape::Kind::Box
+                          ? (q.cwiseAbs().array() <= s.half.array()).all()
+                          : std::hypot(q.x(), q.y()) <= s.half.x() && std::abs(q.z()) <= s.half.z();
   return inside ? -best : best;
 }
 
@@ -87,7 +88,8 @@ TEST(SphereModel, CoverHoldsEveryGeomWithinItsProtrusion) {
   int covered = 0;
   double worst = 0;
   for (int g = 0; g < m->ngeom; ++g) {
-    if (m->geom_type[g] != mjGEOM_BOX && m->geom_type[g] != mjGEOM_CYLINDER && m->geom_type[g] != mjGEOM_CAPSULE) continue;
+    if (m->geom_type[g] != mjGEOM_BOX && m->geom_type[g] != mjGEOM_CYLINDER && m->geom_type[g] != mjGEOM_CAPSULE)
+      continue;
     const char* name = mj_id2name(m.get(), mjOBJ_GEOM, g);
     if (!name || (std::string(name).rfind("lwr_", 0) != 0 && std::string(name).rfind("gripper_", 0) != 0)) continue;
     std::vector<BodySphere> cover;
@@ -98,7 +100,8 @@ TEST(SphereModel, CoverHoldsEveryGeomWithinItsProtrusion) {
     // point outside is at least as near the cover as the geom.
     const double* sz = m->geom_size + 3 * g;
     const Vec3 pos = Eigen::Map<const Vec3>(m->geom_pos + 3 * g);
-    const Eigen::Quaterniond q(m->geom_quat[4 * g], m->geom_quat[4 * g + 1], m->geom_quat[4 * g + 2], m->geom_quat[4 * g + 3]);
+    const Eigen::Quaterniond q(m->geom_quat[4 * g], m->geom_quat[4 * g + 1], m->geom_quat[4 * g + 2],
+                               m->geom_quat[4 * g + 3]);
     std::uniform_real_distribution<double> u(-1, 1);
     for (int t = 0; t < 600; ++t) {
       Vec3 x(u(rng), u(rng), u(rng));
@@ -166,7 +169,8 @@ double top_of(const Shape& s) { return s.c.z() + (s.R.cwiseAbs() * s.half).z(); 
 // off the table before it pressed in (the stop has its own test in test_operator.cpp).
 TEST(ContactClasses, ScriptedContactsAreCountedPerClass) {
   Config c;
-  for (const char* set : {"mode=\"direct\"", "task.objects=1", "render.enabled=false", "task.protective_stop.duration=0"})
+  for (const char* set :
+       {"mode=\"direct\"", "task.objects=1", "render.enabled=false", "task.protective_stop.duration=0"})
     c.set(set);
   Settings s = experiment_settings("grasp", c);
   const auto g = grasp_setup(s, false);
@@ -190,12 +194,15 @@ TEST(ContactClasses, ScriptedContactsAreCountedPerClass) {
   const Vec3 start = Vec3(o.c.x(), o.c.y(), top_of(o) - 0.03) + (extent + 0.12) * dir;
   const Vec3 obj = object_pos(g->scene, d.get(), g->order[0]);
   const std::vector<Script::Leg> legs{
-      {Vec3(start.x(), start.y(), safe_z), false, 0},  {start, false, 0},
+      {Vec3(start.x(), start.y(), safe_z), false, 0},
+      {start, false, 0},
       {Vec3(o.c.x(), o.c.y(), start.z()), false, 0.5},  // into the obstacle
       {start, false, 0},
       {Vec3(start.x(), start.y(), table - 0.02), false, 0.5},  // the gripper pressed onto the table
-      {Vec3(start.x(), start.y(), safe_z), false, 0},  {Vec3(obj.x(), obj.y(), safe_z), false, 0},
-      {obj + Vec3(0, 0, g->p.op.approach_height), false, 0}, {obj - Vec3(0, 0, 0.015), false, 0.3},
+      {Vec3(start.x(), start.y(), safe_z), false, 0},
+      {Vec3(obj.x(), obj.y(), safe_z), false, 0},
+      {obj + Vec3(0, 0, g->p.op.approach_height), false, 0},
+      {obj - Vec3(0, 0, 0.015), false, 0.3},
       {obj - Vec3(0, 0, 0.015), true, 1.0}};  // closing low around the target
   GraspTrial t(*g, s, std::make_unique<Script>(legs));
   t.limits.time_limit = 40;
@@ -203,11 +210,12 @@ TEST(ContactClasses, ScriptedContactsAreCountedPerClass) {
   const TrialResult res = t.run(1, 1);
   std::printf("%s at %.2f s\n", res.stop_reason.c_str(), res.sim_time);
   const GraspTally& r = t.env.tally();
-  std::printf("onsets obstacles %d bin %d objects %d table %d; cycles %d %d %d %d; target table %d onsets %d cycles; "
-              "min clearance %.4f %.4f %.4f %.4f\n",
-              r.onsets[kObstacle], r.onsets[kBin], r.onsets[kObject], r.onsets[kTable], r.cycles[kObstacle], r.cycles[kBin],
-              r.cycles[kObject], r.cycles[kTable], r.target_table_onsets, r.target_table_cycles, r.min_clearance[kObstacle],
-              r.min_clearance[kBin], r.min_clearance[kObject], r.min_clearance[kTable]);
+  std::printf(
+      "onsets obstacles %d bin %d objects %d table %d; cycles %d %d %d %d; target table %d onsets %d cycles; "
+      "min clearance %.4f %.4f %.4f %.4f\n",
+      r.onsets[kObstacle], r.onsets[kBin], r.onsets[kObject], r.onsets[kTable], r.cycles[kObstacle], r.cycles[kBin],
+      r.cycles[kObject], r.cycles[kTable], r.target_table_onsets, r.target_table_cycles, r.min_clearance[kObstacle],
+      r.min_clearance[kBin], r.min_clearance[kObject], r.min_clearance[kTable]);
   EXPECT_GE(r.onsets[kObstacle], 1);
   EXPECT_GE(r.cycles[kObstacle], 10);  // held against it for 4.5 s
   EXPECT_LE(r.min_clearance[kObstacle], 0.0);

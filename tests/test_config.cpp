@@ -128,22 +128,28 @@ TEST(Config, UnknownKeysSuggestKnownOnesAndRenamedKeysNameTheNewOne) {
   mine.add_foreign(other, "spray");
   Config f;
   f.set("deposition.flow=1");
-  EXPECT_NE(error_of([&] { (void)Settings(mine, f, "grasp"); }).find("unknown key 'deposition.flow' (a key of spray, not of grasp)"),
+  EXPECT_NE(error_of([&] {
+              (void)Settings(mine, f, "grasp");
+            }).find("unknown key 'deposition.flow' (a key of spray, not of grasp)"),
             std::string::npos);
 }
 
 TEST(Config, WrongTypesAndRangesNameOriginKeyValueAndExpectation) {
   const Schema sc = schema();
-  const std::string path =
-      write_temp("sa_cfg4.toml", "scene = 3\n[task]\npsi = nan\nomega = [1, -2, 3]\n[run]\nrepetitions = 1.5\n[render]\nenabled = \"yes\"\n");
+  const std::string path = write_temp(
+      "sa_cfg4.toml",
+      "scene = 3\n[task]\npsi = nan\nomega = [1, -2, 3]\n[run]\nrepetitions = 1.5\n[render]\nenabled = \"yes\"\n");
   const std::string msg = error_of([&] { (void)Settings(sc, Config::load(path), "test"); });
   EXPECT_NE(msg.find(path + ":1: key 'scene': expected a string, got integer 3"), std::string::npos) << msg;
   EXPECT_NE(msg.find(path + ":3: key 'task.psi': value nan is out of range: expected a finite number > 0 and <= 1.5"),
-            std::string::npos) << msg;
-  EXPECT_NE(msg.find(path + ":4: key 'task.omega': element -2.0 is out of range"), std::string::npos) << msg;
-  EXPECT_NE(msg.find(path + ":6: key 'run.repetitions': expected an integer >= 1 and <= 100, got floating-point 1.5"), std::string::npos)
+            std::string::npos)
       << msg;
-  EXPECT_NE(msg.find(path + ":8: key 'render.enabled': expected true or false, got string \"yes\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find(path + ":4: key 'task.omega': element -2.0 is out of range"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(path + ":6: key 'run.repetitions': expected an integer >= 1 and <= 100, got floating-point 1.5"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find(path + ":8: key 'render.enabled': expected true or false, got string \"yes\""), std::string::npos)
+      << msg;
   Config c;
   c.set("mode=c");
   c.set("run.repetitions=3000000000");
@@ -166,10 +172,12 @@ TEST(Config, AnInlineTableSetNamesTheSetString) {
 TEST(Config, ResolvedValuesAreCheckedLikeGivenOnes) {
   const Schema sc = schema();
   Settings s(sc, Config(), "test");
-  EXPECT_NE(error_of([&] { s.resolve("task.standoff", -0.28, "scene 'x.xml': numeric spray_standoff"); })
-                .find("scene 'x.xml': numeric spray_standoff: key 'task.standoff': value -0.28 is out of range"),
+  EXPECT_NE(error_of([&] {
+              s.resolve("task.standoff", -0.28, "scene 'x.xml': numeric spray_standoff");
+            }).find("scene 'x.xml': numeric spray_standoff: key 'task.standoff': value -0.28 is out of range"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { s.resolve("task.standoff", std::nan(""), "scene"); }).find("out of range"), std::string::npos);
+  EXPECT_NE(error_of([&] { s.resolve("task.standoff", std::nan(""), "scene"); }).find("out of range"),
+            std::string::npos);
   s.resolve("task.standoff", 0.28, "scene 'x.xml'");
   EXPECT_DOUBLE_EQ(read(s).standoff.value(), 0.28);
   EXPECT_EQ(s.origin("task.standoff"), "scene 'x.xml'");
@@ -187,13 +195,15 @@ TEST(Config, OptionSectionsAreCheckedByTheirOwner) {
   c.set("ipopt.max_iter=50");
   EXPECT_EQ(std::get<std::int64_t>(read(Settings(sc, c, "test")).opts.at("max_iter")), 50);
   c.set("ipopt.bogus=1");
-  EXPECT_NE(error_of([&] { (void)Settings(sc, c, "test"); }).find("--set ipopt.bogus=1: key 'ipopt.bogus': not an option"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { (void)Settings(sc, c, "test"); }).find("--set ipopt.bogus=1: key 'ipopt.bogus': not an option"),
+      std::string::npos);
 }
 
 TEST(Config, AByteOrderMarkIsSkipped) {
   const Schema sc = schema();
-  const Params p = read(Settings(sc, Config::load(write_temp("sa_cfgbom.toml", "\xEF\xBB\xBFtask.psi = 0.7\n")), "test"));
+  const Params p =
+      read(Settings(sc, Config::load(write_temp("sa_cfgbom.toml", "\xEF\xBB\xBFtask.psi = 0.7\n")), "test"));
   EXPECT_DOUBLE_EQ(p.psi, 0.7);
 }
 
@@ -242,7 +252,8 @@ TEST(Config, ExperimentSchemasAreComplete) {
       EXPECT_TRUE(k.fallback || !k.from.empty() || k.type == KeySpec::Type::Options) << e << ": " << k.name;
     }
     const std::string path = write_temp("sa_cfg_" + e + ".toml", schema_toml(sc, e));
-    EXPECT_EQ(experiment_settings(e, Config::load(path)).effective(), experiment_settings(e, Config()).effective()) << e;
+    EXPECT_EQ(experiment_settings(e, Config::load(path)).effective(), experiment_settings(e, Config()).effective())
+        << e;
   }
 }
 
@@ -262,12 +273,14 @@ TEST(Config, SetRejectsInvalidUtf8AndSeveralValues) {
 // toml++ 3.3.0 reaches __builtin_unreachable on non-ASCII text outside strings and comments
 // (upstream #190, #295): such a document is refused before parsing; strings and comments keep it.
 TEST(Config, NonAsciiOutsideStringsIsASyntaxErrorNotUndefinedBehaviour) {
-  Config ok = Config::load(write_temp("sa_cfg7.toml", "# caf\xc3\xa9\na = \"caf\xc3\xa9\" # \xc2\xb0\nb = '''\xc3\xa9'''\n"));
+  Config ok =
+      Config::load(write_temp("sa_cfg7.toml", "# caf\xc3\xa9\na = \"caf\xc3\xa9\" # \xc2\xb0\nb = '''\xc3\xa9'''\n"));
   EXPECT_EQ(std::get<std::string>(ok.entries().at("a").value), "caf\xc3\xa9");
   EXPECT_EQ(std::get<std::string>(ok.entries().at("b").value), "\xc3\xa9");
   const std::string deg = write_temp("sa_cfg8.toml", "a = 1\npsi = 0.25 \xc2\xb0\n");
-  EXPECT_NE(error_of([&] { Config::load(deg); })
-                .find(deg + ":2: TOML syntax error: a non-ASCII character outside a string or comment"),
+  EXPECT_NE(error_of([&] {
+              Config::load(deg);
+            }).find(deg + ":2: TOML syntax error: a non-ASCII character outside a string or comment"),
             std::string::npos);
   const std::string cont = write_temp("sa_cfg9.toml", "s = \"\"\"\\\n\xc2\xa7\"\"\"\n");  // line-ending backslash
   EXPECT_NE(error_of([&] { Config::load(cont); }).find(cont + ":2: TOML syntax error"), std::string::npos);
@@ -277,9 +290,9 @@ TEST(Config, NonAsciiOutsideStringsIsASyntaxErrorNotUndefinedBehaviour) {
 // the token before it in a value, a = 1."§", or behind a brace glued to one, a = 1at{b."§"}, sent
 // toml++ into the same bug; valid strings, keys, tables and arrays still load.
 TEST(Config, NonAsciiInAStringGluedToAValueIsASyntaxError) {
-  for (const char* bad : {"a = 1.\"\xc2\xa7\"\n", "a = 0x'\xc2\xa7'\n", "a = [1, 2e\"\xc2\xa7\"]\n",
-                          "a = {b = 1_\"\"\"\xc2\xa7\"\"\"}\n", "a = 1at{uesk.\"\xc2\xa7\"\n",
-                          "a = 1 \"\xc2\xa7\"\n", "a = [1x[\"\xc2\xa7\"]]\n", "a\"\xc2\xa7\" = 1\n"}) {
+  for (const char* bad :
+       {"a = 1.\"\xc2\xa7\"\n", "a = 0x'\xc2\xa7'\n", "a = [1, 2e\"\xc2\xa7\"]\n", "a = {b = 1_\"\"\"\xc2\xa7\"\"\"}\n",
+        "a = 1at{uesk.\"\xc2\xa7\"\n", "a = 1 \"\xc2\xa7\"\n", "a = [1x[\"\xc2\xa7\"]]\n", "a\"\xc2\xa7\" = 1\n"}) {
     const std::string path = write_temp("sa_cfg10.toml", std::string("x = 1\n") + bad);
     EXPECT_NE(error_of([&] { Config::load(path); }).find(path + ":2: TOML syntax error"), std::string::npos) << bad;
   }

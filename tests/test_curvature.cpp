@@ -86,7 +86,9 @@ TEST_F(TermCurvature, EffOriNearItsGoal) {
   double angle = 0;
   EXPECT_LT(worst_error(
                 t, [&] { angle = std::pow(10.0, std::uniform_real_distribution<double>(-5, -0.3)(rng_)); },
-                [&](const EffFrame& f) { t.g = Eigen::AngleAxisd(angle, random_point().normalized()).toRotationMatrix() * f.R; }),
+                [&](const EffFrame& f) {
+                  t.g = Eigen::AngleAxisd(angle, random_point().normalized()).toRotationMatrix() * f.R;
+                }),
             kTol);
 }
 TEST_F(TermCurvature, LookAt) {
@@ -99,7 +101,12 @@ TEST_F(TermCurvature, EffAxisAlign) {
 }
 TEST_F(TermCurvature, StandoffDist) {
   StandoffDist t;
-  EXPECT_LT(worst_error(t, [&] { t.p = random_point(); t.delta = 0.3; }), kTol);
+  EXPECT_LT(worst_error(t,
+                        [&] {
+                          t.p = random_point();
+                          t.delta = 0.3;
+                        }),
+            kTol);
 }
 TEST_F(TermCurvature, LinearTermsHaveNone) {
   Nominal a;
@@ -109,15 +116,21 @@ TEST_F(TermCurvature, LinearTermsHaveNone) {
 }
 TEST_F(TermCurvature, GazeAt) {
   GazeAt t;
-  EXPECT_LT(worst_error(t, [&] { t.p = random_point(); t.psi = 0.4; }), kTol);
+  EXPECT_LT(worst_error(t,
+                        [&] {
+                          t.p = random_point();
+                          t.psi = 0.4;
+                        }),
+            kTol);
 }
 TEST_F(TermCurvature, AvoidLookAtSphere) {
   std::vector<Vec3> pts(30);
   AvoidLookAtSphere t;
-  EXPECT_LT(worst_error(t, [&] {
-              for (auto& p : pts) p = random_point();
-              t.points = pts;
-            }),
+  EXPECT_LT(worst_error(t,
+                        [&] {
+                          for (auto& p : pts) p = random_point();
+                          t.points = pts;
+                        }),
             kTol);
 }
 
@@ -225,7 +238,8 @@ TEST(LagrangianHessian, SprayConstraintCycle) {
   p.eval(s.x_t);
   const Mat7 gn = p.hessian();
   EXPECT_LT((p.lagrangian_hessian(0.7, lambda, HessianForm::CostsGaussNewton) - 0.7 * gn).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_GT((p.lagrangian_hessian(0.7, lambda, HessianForm::LagrangianGaussNewton) - 0.7 * gn).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_GT((p.lagrangian_hessian(0.7, lambda, HessianForm::LagrangianGaussNewton) - 0.7 * gn).cwiseAbs().maxCoeff(),
+            1e-6);
 }
 
 TEST(LagrangianHessian, GraspProblem) {

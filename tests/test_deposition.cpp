@@ -204,7 +204,8 @@ TEST(Wall, ChartsRoundTripAndNormalsAreRight) {
   // The tunnel lining of the scene: axis on x = -0.1, z = 0.81 along y; the arc runs up (v).
   const Wall t = tunnel_wall();
   EXPECT_TRUE(t.axis_point().isApprox(Vec3(-0.1, 0, 0.81), 1e-12));
-  EXPECT_TRUE(wall_point(t, 0, 1.2 * 0.6).isApprox(Vec3(-0.1 + 1.2 * std::cos(0.6), 0, 0.81 + 1.2 * std::sin(0.6)), 1e-12));
+  EXPECT_TRUE(
+      wall_point(t, 0, 1.2 * 0.6).isApprox(Vec3(-0.1 + 1.2 * std::cos(0.6), 0, 0.81 + 1.2 * std::sin(0.6)), 1e-12));
   EXPECT_TRUE(wall_point(t, 0.3, 0).isApprox(Vec3(1.1, -0.3, 0.81), 1e-12));
 }
 
@@ -237,8 +238,8 @@ TEST(Deposition, MassIsConservedOnTheTunnelLining) {
   const Wall w = tunnel_wall();
   const DepositionParams p;
   const std::vector<Nozzle> nozzles = {
-      facing(w, 0.1, 0.2, 0.25),                   // at the standoff
-      tilted(w, -0.05, -0.1, 0.25, w.e_u, 0.4),    // tilted along the arc
+      facing(w, 0.1, 0.2, 0.25),                 // at the standoff
+      tilted(w, -0.05, -0.1, 0.25, w.e_u, 0.4),  // tilted along the arc
       {w.axis_point() + Vec3(0, 0.02, 0.05), (wall_point(w, 0, 0) - w.axis_point()).normalized()},  // from the axis
   };
   for (const Nozzle& z : nozzles) {
@@ -311,9 +312,7 @@ TEST(CoverageMetrics, UniformAndHalfCoveredGrids) {
 
   // Left half of the target sprayed twice as thick, in two passes; the right half bare.
   HandGrid half;
-  half.fill([](bool in, const Vec2& uv, double& h, int& n) {
-    h = in && uv.x() < 0 ? 2 * kH : 0.0, n = h > 0 ? 2 : 0;
-  });
+  half.fill([](bool in, const Vec2& uv, double& h, int& n) { h = in && uv.x() < 0 ? 2 * kH : 0.0, n = h > 0 ? 2 : 0; });
   m = coverage_metrics(half.g, half.target, kH * kArea);
   EXPECT_DOUBLE_EQ(m.coverage, 0.5);
   EXPECT_NEAR(m.cv, 1.0, 1e-12);  // values 0 and 2h equally often: std = mean
@@ -371,10 +370,10 @@ TEST(CoverageImage, ShowsMaterialTargetAndPolylines) {
     const std::uint8_t* q = &img.rgb[(static_cast<size_t>(p.y()) * img.width + static_cast<size_t>(p.x())) * 3];
     return Eigen::Vector3i(q[0], q[1], q[2]);
   };
-  EXPECT_LT(pixel(0.5, -0.45).maxCoeff(), 10);                    // bare wall: black
-  EXPECT_GT(pixel(-0.2, 0.0).head<2>().minCoeff(), 200);          // the peak: pale yellow
-  EXPECT_EQ(pixel(0.25, -0.3), Eigen::Vector3i(86, 180, 233));    // sprayed: sky blue
-  EXPECT_LT(pixel(0.25, 0.3 + 0.02).maxCoeff(), 10);              // lines are thin
+  EXPECT_LT(pixel(0.5, -0.45).maxCoeff(), 10);                          // bare wall: black
+  EXPECT_GT(pixel(-0.2, 0.0).head<2>().minCoeff(), 200);                // the peak: pale yellow
+  EXPECT_EQ(pixel(0.25, -0.3), Eigen::Vector3i(86, 180, 233));          // sprayed: sky blue
+  EXPECT_LT(pixel(0.25, 0.3 + 0.02).maxCoeff(), 10);                    // lines are thin
   EXPECT_EQ(pixel(0.0, w.target.v_max), Eigen::Vector3i(0, 158, 115));  // target outline: bluish green
   // The input: black and white dashes of 8 px, so about as many of each along it.
   int white = 0, black = 0;
@@ -421,8 +420,8 @@ TEST(Deposition, ParamsFromConfig) {
   EXPECT_DOUBLE_EQ(d.sigma_ratio, 0.5);
   EXPECT_DOUBLE_EQ(cv.threshold, 0.8);
   // Ranges that keep the thickness sums finite (issue 16: 1e300 and 1e-300 gave NaN metrics).
-  for (const char* bad : {"deposition.flow=-1", "deposition.flow=1e300", "deposition.sigma_ratio=1e-300",
-                          "coverage.threshold=1.5"}) {
+  for (const char* bad :
+       {"deposition.flow=-1", "deposition.flow=1e300", "deposition.sigma_ratio=1e-300", "coverage.threshold=1.5"}) {
     Config b;
     b.set(bad);
     EXPECT_THROW(experiment_settings("spray", b), InputError) << bad;
@@ -460,9 +459,9 @@ TEST(Wall, FromModelNumerics) {
   EXPECT_NE(error_of(R"(<numeric name="wall_plane" data="1.1 0 0.81  0 -1 0  0 1 0  0.6 0.5  0.3 0.25"/>)")
                 .find("orthogonal"),
             std::string::npos);
-  EXPECT_NE(error_of(R"(<numeric name="wall_plane" data="1.1 0 0.81  0 -1 0  0 0 1  0.6 0.5  0.7 0.25"/>)")
-                .find("inside"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(R"(<numeric name="wall_plane" data="1.1 0 0.81  0 -1 0  0 0 1  0.6 0.5  0.7 0.25"/>)").find("inside"),
+      std::string::npos);
   EXPECT_NE(error_of(R"(<numeric name="wall_cylinder" data="1.1 0 0.81  0 -1 0  0 0 1  1.2 2  0.6 0.72  0.3 0.24"/>)")
                 .find("arc must be 0 or 1"),
             std::string::npos);

@@ -30,7 +30,8 @@ std::string write_tmp(const std::string& name, const std::string& text) {
   return p;
 }
 
-Settings short_settings(const std::string& mode, int objects, double time_limit, const std::vector<std::string>& more = {}) {
+Settings short_settings(const std::string& mode, int objects, double time_limit,
+                        const std::vector<std::string>& more = {}) {
   Config c;
   c.set("mode=\"" + mode + "\"");
   c.set("task.objects=" + std::to_string(objects));
@@ -50,7 +51,8 @@ TEST_P(GraspModes, ScriptedTrialPlacesTwoObjects) {
   const TrialResult r = trial.run(1, 1);
   std::printf("[ %s ] %s: %d/%d placed in %.2f s, %d collisions, %d grasps (%d failed), %.1f iterations/solve\n",
               GetParam(), r.stop_reason.c_str(), r.tally.objects_placed, r.tally.objects_target, r.completion_time,
-              r.tally.collisions(), r.tally.grasp_attempts, r.tally.grasp_failures, r.solver["iterations_mean"].get<double>());
+              r.tally.collisions(), r.tally.grasp_attempts, r.tally.grasp_failures,
+              r.solver["iterations_mean"].get<double>());
   EXPECT_EQ(r.stop_reason, "completed");
   EXPECT_GE(r.tally.objects_placed, 2);
   EXPECT_EQ(r.solver["bad_input"].get<int>(), 0);
@@ -67,7 +69,8 @@ TEST_P(GraspModes, ScriptedTrialPlacesTwoObjects) {
 // The whole experiment as the command line runs it: one trial of one object, its outputs and
 // the metrics computed from it.
 TEST_P(GraspModes, ExperimentWritesTrialOutputsAndMetrics) {
-  const std::string dir = (std::filesystem::temp_directory_path() / (std::string("sabench_grasp_exp_") + GetParam())).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / (std::string("sabench_grasp_exp_") + GetParam())).string();
   std::filesystem::remove_all(dir);
   Settings s = short_settings(GetParam(), 1, 20, {"run.trials=1"});
   experiment_run("grasp", s, 1, dir);
@@ -120,11 +123,13 @@ TEST_P(GraspModes, SameSeedSameTrajectory) {
 // (scene, solver warm start, task, map, renderer) carries over.
 TEST_P(GraspModes, SecondTrialOfARunEqualsItRunAlone) {
   const auto run = [&](int trials, int seed, const std::string& name) {
-    const std::string dir = (std::filesystem::temp_directory_path() / ("sabench_grasp_det_" + name + GetParam())).string();
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / ("sabench_grasp_det_" + name + GetParam())).string();
     std::filesystem::remove_all(dir);
     // Trial 1 is rendered, trial 2 of the pair is not.
-    Settings s = short_settings(GetParam(), 1, 12,
-                                {"render.enabled=true", "render.width=64", "render.height=48", "run.trials=" + std::to_string(trials)});
+    Settings s = short_settings(
+        GetParam(), 1, 12,
+        {"render.enabled=true", "render.width=64", "render.height=48", "run.trials=" + std::to_string(trials)});
     experiment_run("grasp", s, static_cast<std::uint64_t>(seed), dir);
     std::ifstream in(dir + "/metrics.json");
     nlohmann::json t = nlohmann::json::parse(in)["per_trial"][trials - 1];
@@ -203,7 +208,12 @@ class PickAndShake final : public CommandSource {
         break;
       default: {
         const double v = 1.0;
-        c.v = s < 0.3 ? Vec3(0, 0, v) : s < 0.6 ? Vec3(0, v, 0) : s < 1.0 ? Vec3(0, -v, 0) : s < 1.3 ? Vec3(-v, 0, 0) : s < 1.6 ? Vec3(v, 0, 0) : Vec3::Zero();
+        c.v = s < 0.3   ? Vec3(0, 0, v)
+              : s < 0.6 ? Vec3(0, v, 0)
+              : s < 1.0 ? Vec3(0, -v, 0)
+              : s < 1.3 ? Vec3(-v, 0, 0)
+              : s < 1.6 ? Vec3(v, 0, 0)
+                        : Vec3::Zero();
         shaking = s < 1.6;
         return s < 2.6;
       }
@@ -266,18 +276,21 @@ TEST_P(HeldAtFullSpeed, ObjectStaysInGripper) {
   EXPECT_GT(p.z(), s.table_z + 0.15);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Grasp, HeldAtFullSpeed,
-    ::testing::Values(HeldCase{"obj_blue_2", 0, 0}, HeldCase{"obj_blue_2", 0.01, 0}, HeldCase{"obj_blue_2", 0, 0.01},
-                      HeldCase{"obj_blue_2", -0.008, -0.008}, HeldCase{"obj_red_2", 0.006, -0.006},
-                      HeldCase{"obj_green_2", -0.006, 0.006}, HeldCase{"obj_red_1", -0.01, 0},
-                      HeldCase{"obj_green_1", -0.006, -0.006}, HeldCase{"obj_blue_1", 0.006, -0.006}),
-    [](const ::testing::TestParamInfo<HeldCase>& tp) { return std::string(tp.param.object) + "_" + std::to_string(tp.index); });
+INSTANTIATE_TEST_SUITE_P(Grasp, HeldAtFullSpeed,
+                         ::testing::Values(HeldCase{"obj_blue_2", 0, 0}, HeldCase{"obj_blue_2", 0.01, 0},
+                                           HeldCase{"obj_blue_2", 0, 0.01}, HeldCase{"obj_blue_2", -0.008, -0.008},
+                                           HeldCase{"obj_red_2", 0.006, -0.006}, HeldCase{"obj_green_2", -0.006, 0.006},
+                                           HeldCase{"obj_red_1", -0.01, 0}, HeldCase{"obj_green_1", -0.006, -0.006},
+                                           HeldCase{"obj_blue_1", 0.006, -0.006}),
+                         [](const ::testing::TestParamInfo<HeldCase>& tp) {
+                           return std::string(tp.param.object) + "_" + std::to_string(tp.index);
+                         });
 
 TEST(Grasp, ReplayingACommandLogTwiceIsIdentical) {
   std::string csv[2];
   for (std::string& out : csv) {
-    Settings s = short_settings("modulation", 1, 30, {"operator.source=\"replay\"", "operator.log=\"" + kData + "/grasp_log.csv\""});
+    Settings s = short_settings("modulation", 1, 30,
+                                {"operator.source=\"replay\"", "operator.log=\"" + kData + "/grasp_log.csv\""});
     const auto g = grasp_setup(s);
     GraspTrial trial(*g, s, 1);
     const TrialResult r = trial.run(1, 1);
@@ -427,9 +440,9 @@ TEST(GraspScene, AnObjectOnAPileInTheBinIsPlaced) {
     mj_forward(m.get(), d.get());
     return object_in_bin(s, d.get(), k, 0.05);
   };
-  EXPECT_TRUE(at(Vec3(c.x(), c.y(), s.bin_lo.z() + 0.025)));   // on the floor
-  EXPECT_TRUE(at(Vec3(c.x(), c.y(), s.bin_hi.z() + 0.01)));    // on a pile, centre above the rim
-  EXPECT_FALSE(at(Vec3(c.x(), c.y(), s.bin_hi.z() + 0.03)));   // higher than on the rim
+  EXPECT_TRUE(at(Vec3(c.x(), c.y(), s.bin_lo.z() + 0.025)));                 // on the floor
+  EXPECT_TRUE(at(Vec3(c.x(), c.y(), s.bin_hi.z() + 0.01)));                  // on a pile, centre above the rim
+  EXPECT_FALSE(at(Vec3(c.x(), c.y(), s.bin_hi.z() + 0.03)));                 // higher than on the rim
   EXPECT_FALSE(at(Vec3(s.bin_hi.x() + 0.02, c.y(), s.bin_lo.z() + 0.025)));  // outside the walls
 }
 
@@ -509,8 +522,8 @@ TEST(CollisionMap, LeavesOutTheExcludedObjectAndTheTableUnderIt) {
   map2.fill(some, 0);
   EXPECT_LT(some.size(), all.size());
   const Vec3 above = object_pos(s, d.get(), 0) + Vec3(0, 0, 0.04);
-  EXPECT_LT(map.clearance(above, -1, 1.0), 0.03);   // the object itself is close
-  EXPECT_GT(map.clearance(above, 0, 1.0), 0.06);    // without it and its table patch: far
+  EXPECT_LT(map.clearance(above, -1, 1.0), 0.03);  // the object itself is close
+  EXPECT_GT(map.clearance(above, 0, 1.0), 0.06);   // without it and its table patch: far
 }
 
 }  // namespace

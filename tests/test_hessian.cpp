@@ -53,9 +53,13 @@ std::vector<std::string> checker_sets(const std::string& hessian, const std::str
   // forward differences (step 1e-8) carry eps |grad f| / 1e-8 ~ 2e-4 of roundoff (measured: the
   // entries it flags at 1e-4 have that size whatever the variant); a missing curvature term is
   // off by O(1) relative (the costs' Gauss-Newton Hessian: 0.99).
-  return {"solver.hessian=\"" + hessian + "\"", "ipopt.derivative_test=\"second-order\"",
-          "ipopt.derivative_test_tol=1e-3", "ipopt.point_perturbation_radius=0",
-          "ipopt.output_file=\"" + file + "\"", "ipopt.file_print_level=5", "solver.time_limit=0"};
+  return {"solver.hessian=\"" + hessian + "\"",
+          "ipopt.derivative_test=\"second-order\"",
+          "ipopt.derivative_test_tol=1e-3",
+          "ipopt.point_perturbation_radius=0",
+          "ipopt.output_file=\"" + file + "\"",
+          "ipopt.file_print_level=5",
+          "solver.time_limit=0"};
 }
 
 Checked spray_checks(const std::string& mode, const std::string& hessian) {
@@ -94,7 +98,8 @@ TEST(SprayChecker, CostsGaussNewtonIsNotExact) {
 }
 
 Checked grasp_checks(const std::string& mode, const std::string& hessian) {
-  const std::string file = (fs::temp_directory_path() / ("sabench_hess_grasp_" + mode + "_" + hessian + ".txt")).string();
+  const std::string file =
+      (fs::temp_directory_path() / ("sabench_hess_grasp_" + mode + "_" + hessian + ".txt")).string();
   fs::remove(file);
   Config c;
   c.set("mode=\"" + mode + "\"");

@@ -149,7 +149,8 @@ TEST(Hindsight, GraspTrialCompletesAndAssists) {
   EXPECT_GT(r[1].activity["gA_norm_mean_when_nonzero_mm"].get<double>(), 0.1);
   EXPECT_GT(r[1].activity["prediction_maxent_entropy_mean_nats"].get<double>(), 0.0);
   EXPECT_GT(r[1].activity["prediction_maxent_correct_cycles_fraction"].get<double>(), 0.5);
-  EXPECT_LE(r[1].tally.onsets[kTable] + r[1].tally.onsets[kObstacle], r[0].tally.onsets[kTable] + r[0].tally.onsets[kObstacle]);
+  EXPECT_LE(r[1].tally.onsets[kTable] + r[1].tally.onsets[kObstacle],
+            r[0].tally.onsets[kTable] + r[0].tally.onsets[kObstacle]);
 }
 
 }  // namespace

@@ -28,8 +28,7 @@ Eigen::Isometry3d dh_flange(const Vec7& q) {
 
 Vec7 random_q(const Arm& arm, std::mt19937& rng) {
   Vec7 q;
-  for (int i = 0; i < kArmDof; ++i)
-    q[i] = std::uniform_real_distribution<double>(arm.q_min[i], arm.q_max[i])(rng);
+  for (int i = 0; i < kArmDof; ++i) q[i] = std::uniform_real_distribution<double>(arm.q_min[i], arm.q_max[i])(rng);
   return q;
 }
 
@@ -46,8 +45,7 @@ TEST_P(SceneKinematics, FlangeMatchesDhTable) {
     const Vec7 q = random_q(arm, rng);
     arm_forward(arm, k, q);
     const Vec3 p_base = Eigen::Map<const Vec3>(k.d->xpos + 3 * arm.base_body);
-    const Mat3 R_base =
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(k.d->xmat + 9 * arm.base_body);
+    const Mat3 R_base = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(k.d->xmat + 9 * arm.base_body);
     const Vec3 p = R_base.transpose() * (arm_site_pos(k, flange) - p_base);
     const Mat3 R = R_base.transpose() * arm_site_rot(k, flange);
     const Eigen::Isometry3d T = dh_flange(q);
@@ -117,8 +115,7 @@ TEST_P(SceneKinematics, LimitsAreThePublishedOnes) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, SceneKinematics,
-                         ::testing::Values("grasp", "spray", "spray_curved"));
+INSTANTIATE_TEST_SUITE_P(Scenes, SceneKinematics, ::testing::Values("grasp", "spray", "spray_curved"));
 
 TEST(Arm, MissingSceneAndJointAreInputErrors) {
   EXPECT_THROW(scene_load("no_such_scene"), InputError);

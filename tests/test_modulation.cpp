@@ -29,8 +29,8 @@ TEST(Modulation, HandComputedExample) {
   }
   // The arbiters: u_t = g_H + g_A in modulation, g_H in direct control and the constraint mode.
   Config c;
-  for (const char* set : {"modulation.alpha_H=0.5", "modulation.alpha_A=2.0", "modulation.beta=\"constant\"",
-                          "modulation.beta_0=-0.1"})
+  for (const char* set :
+       {"modulation.alpha_H=0.5", "modulation.alpha_A=2.0", "modulation.beta=\"constant\"", "modulation.beta_0=-0.1"})
     c.set(set);
   const Settings s = experiment_settings("spray", c);
   for (const auto& [name, u] : {std::pair{"modulation", Vec3(0.3, 0.1, 0)}, std::pair{"direct", Vec3(0.5, 0.5, 0)},

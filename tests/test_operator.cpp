@@ -63,13 +63,13 @@ TEST(Operator, TrustFollowsTheOutcomesItSees) {
   EXPECT_DOUBLE_EQ(m.reliance(), 0.2);
   look(0.022, false);  // not yet clear of the edge (5 mm of hysteresis)
   EXPECT_DOUBLE_EQ(m.reliance(), 0.2);
-  look(0.03, false);   // ended clear: o = 1
+  look(0.03, false);  // ended clear: o = 1
   EXPECT_DOUBLE_EQ(m.reliance(), 0.6);
   EXPECT_EQ(m.approaches(), 1);
   look(0.01, false);
-  look(0.0, true);     // a collision: o = 0
+  look(0.0, true);  // a collision: o = 0
   EXPECT_DOUBLE_EQ(m.reliance(), 0.3);
-  look(0.05, false);   // the approach ended in the collision: no credit
+  look(0.05, false);  // the approach ended in the collision: no credit
   EXPECT_DOUBLE_EQ(m.reliance(), 0.3);
   EXPECT_EQ(m.approaches(), 1);
   // The margin it keeps: k sigma less the share it relies on the assistance for.
@@ -163,7 +163,8 @@ std::string one_obstacle_scene() {
   const fs::path dir = fs::temp_directory_path() / "sabench_one_obstacle";
   fs::create_directories(dir);
   const fs::path src = fs::path(SABENCH_TEST_DATA_DIR) / ".." / ".." / "scenes";
-  for (const auto& e : fs::directory_iterator(src)) fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing);
+  for (const auto& e : fs::directory_iterator(src))
+    fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing);
   std::ifstream in(src / "grasp.xml");
   std::stringstream text;
   for (std::string line; std::getline(in, line);)
@@ -182,7 +183,8 @@ TEST(Operator, AssistanceMeasuredFromTheRobot) {
     sets.insert(sets.end(), more.begin(), more.end());
     Settings s = short_run(sets);
     const auto g = grasp_setup(s);
-    std::printf("[ %-10s ] m_A %.1f mm, R_c %.1f mm\n", mode.c_str(), 1e3 * g->probe.measure.margin, 1e3 * g->probe.measure.capture);
+    std::printf("[ %-10s ] m_A %.1f mm, R_c %.1f mm\n", mode.c_str(), 1e3 * g->probe.measure.margin,
+                1e3 * g->probe.measure.capture);
     return g->probe.measure;
   };
   const AssistanceMeasure direct = probe("direct", {});
@@ -195,7 +197,6 @@ TEST(Operator, AssistanceMeasuredFromTheRobot) {
   const AssistanceMeasure blend = probe("blending", {"blending.arbitration=\"aggressive\""});
   EXPECT_GT(blend.capture, 0.01);
 }
-
 
 // A quiet operator (no perception or motor noise, no dead zone) whose stick is its velocity / v_max.
 OperatorParams quiet_params() {
@@ -292,8 +293,8 @@ TEST(Operator, MarginRuleBoundsTheSpeedTowardsASolid) {
   const double dt = 0.02, react = p.delay + p.latency + dt;
   const Vec3 obj = f.view.objects[0];
   for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
-  f.view.tcp = obj + Vec3(0, -0.3, 0.14);           // level with the approach point, 30 cm away
-  f.view.clearance_n = Vec3(0, -1, 0);              // a solid ahead, on the way
+  f.view.tcp = obj + Vec3(0, -0.3, 0.14);  // level with the approach point, 30 cm away
+  f.view.clearance_n = Vec3(0, -1, 0);     // a solid ahead, on the way
   const auto velocity = [&](double clearance, bool told, double rho_0) {
     OperatorParams q = p;
     q.rho_0 = rho_0;
@@ -304,7 +305,7 @@ TEST(Operator, MarginRuleBoundsTheSpeedTowardsASolid) {
     return std::pair{Vec3(c.stick * p.v_max), m.margin()};
   };
   const auto [v_free, m_free] = velocity(0.3, false, 0.5);
-  EXPECT_DOUBLE_EQ(m_free, 2 * 0.01);  // told none: rho = 0, whatever rho_0 says
+  EXPECT_DOUBLE_EQ(m_free, 2 * 0.01);         // told none: rho = 0, whatever rho_0 says
   EXPECT_NEAR(v_free.norm(), p.v_max, 1e-9);  // far from it: full speed
   for (double room : {0.002, 0.01, 0.03}) {
     const auto [v, m] = velocity(0.02 + room, false, 0.0);
@@ -326,8 +327,9 @@ TEST(Operator, CompletesInDirectControlAndStopsAtCollisions) {
   const int trials = 3;
   for (const std::string& profile : operator_profile_names()) {
     Config c;
-    for (const std::string& set : {std::string("mode=\"direct\""), std::string("task.objects=2"), std::string("run.time_limit=60"),
-                                   std::string("render.enabled=false"), "operator.profile=\"" + profile + "\""})
+    for (const std::string& set :
+         {std::string("mode=\"direct\""), std::string("task.objects=2"), std::string("run.time_limit=60"),
+          std::string("render.enabled=false"), "operator.profile=\"" + profile + "\""})
       c.set(set);
     Settings s = experiment_settings("grasp", c);
     const auto g = grasp_setup(s);

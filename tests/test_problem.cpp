@@ -76,9 +76,9 @@ TEST(Problem, GaussNewtonHessianIsExactAtZeroResidual) {
 // returns its report.
 std::string ipopt_derivative_report(Problem& p, Vec7 x) {
   const auto file = std::filesystem::temp_directory_path() / "sabench_ipopt_derivative_test.txt";
-  auto solver = solver_make(solver_params({"ipopt.derivative_test=first-order",
-                                            "ipopt.output_file=\"" + file.string() + "\"",
-                                            "ipopt.file_print_level=5", "ipopt.max_iter=1"}));
+  auto solver =
+      solver_make(solver_params({"ipopt.derivative_test=first-order", "ipopt.output_file=\"" + file.string() + "\"",
+                                 "ipopt.file_print_level=5", "ipopt.max_iter=1"}));
   solver->solve(p, x);
   std::ifstream in(file);
   std::stringstream ss;
@@ -134,7 +134,8 @@ TEST_P(ReferenceCycle, SolvesWithinBoundsAndConstraintsAndReducesCost) {
 
 std::string mode_test_name(const ::testing::TestParamInfo<const char*>& p) { return p.param; }
 
-INSTANTIATE_TEST_SUITE_P(Modes, ReferenceCycle, ::testing::Values("direct", "modulation", "constraint"), mode_test_name);
+INSTANTIATE_TEST_SUITE_P(Modes, ReferenceCycle, ::testing::Values("direct", "modulation", "constraint"),
+                         mode_test_name);
 
 TEST(Safety, FailedSolveSendsTheClampedIterate) {
   SprayFixture s("direct", {"solver.max_iter=1"});

@@ -49,7 +49,8 @@ struct LimitChecker final : CommandObserver {
       if (cmd.x[i] < arm.q_min[i] - tol || cmd.x[i] > arm.q_max[i] + tol)
         why << " joint " << i + 1 << " at " << cmd.x[i] << " outside [" << arm.q_min[i] << ", " << arm.q_max[i] << "];";
       if (std::abs(cmd.x[i] - x_t[i]) > arm.v_max[i] * dt + tol)
-        why << " joint " << i + 1 << " moves " << std::abs(cmd.x[i] - x_t[i]) << " > v_max dt " << arm.v_max[i] * dt << ";";
+        why << " joint " << i + 1 << " moves " << std::abs(cmd.x[i] - x_t[i]) << " > v_max dt " << arm.v_max[i] * dt
+            << ";";
     }
     if (chain && last.allFinite() && x_t != last) why << " x_t is not the previous command;";
     last = cmd.x;
@@ -222,7 +223,9 @@ nlohmann::json without_timing(nlohmann::json j) {
   return j;
 }
 
-nlohmann::json metrics_file(const std::string& dir) { return without_timing(nlohmann::json::parse(read(dir + "/metrics.json"))); }
+nlohmann::json metrics_file(const std::string& dir) {
+  return without_timing(nlohmann::json::parse(read(dir + "/metrics.json")));
+}
 
 class SprayDeterminism : public ::testing::TestWithParam<const char*> {};
 

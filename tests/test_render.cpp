@@ -50,8 +50,7 @@ TEST_P(RenderScene, OverviewIsAFullPicture) {
   EXPECT_GT(colours.size(), 500u);  // shaded geometry, not a cleared buffer
 }
 
-INSTANTIATE_TEST_SUITE_P(AllScenes, RenderScene,
-                         ::testing::Values("grasp", "spray", "spray_curved"));
+INSTANTIATE_TEST_SUITE_P(AllScenes, RenderScene, ::testing::Values("grasp", "spray", "spray_curved"));
 
 // Row 0 of the image is the top: a red box above the camera axis, a blue one below.
 TEST(Render, RowZeroIsTheTop) {
@@ -67,7 +66,9 @@ TEST(Render, RowZeroIsTheTop) {
   const DataPtr& d = s.d;
   OffscreenRenderer r(m.get(), 40, 30);
   const Image img = r.render(d.get(), "front");
-  const auto px = [&img](int x, int y, int c) { return img.rgb[(std::size_t(y) * 40 + std::size_t(x)) * 3 + std::size_t(c)]; };
+  const auto px = [&img](int x, int y, int c) {
+    return img.rgb[(std::size_t(y) * 40 + std::size_t(x)) * 3 + std::size_t(c)];
+  };
   EXPECT_GT(px(20, 2, 0), 200);  // top: red
   EXPECT_LT(px(20, 2, 2), 50);
   EXPECT_GT(px(20, 27, 2), 200);  // bottom: blue
@@ -139,7 +140,8 @@ TEST(Render, MarkersAreDrawn) {
 }
 
 TEST(Png, WritesAFileAtomically) {
-  const fs::path dir = fs::temp_directory_path() / ("sabench_png_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("sabench_png_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
   fs::create_directories(dir);
   const fs::path out = dir / "img.png";
   Image img;

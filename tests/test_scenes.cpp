@@ -132,9 +132,10 @@ Tracking track(const char* scene, bool first_order_hold) {
 
 TEST_P(Scene, TracksSmoothTrajectoryAt50Hz) {
   const Tracking foh = track(GetParam(), true), zoh = track(GetParam(), false);
-  std::printf("[ %s ] 50 Hz tracking, max/mean error: first-order hold %.2e/%.2e rad, "
-              "held command %.2e/%.2e rad\n",
-              GetParam(), foh.max_error, foh.mean_error, zoh.max_error, zoh.mean_error);
+  std::printf(
+      "[ %s ] 50 Hz tracking, max/mean error: first-order hold %.2e/%.2e rad, "
+      "held command %.2e/%.2e rad\n",
+      GetParam(), foh.max_error, foh.mean_error, zoh.max_error, zoh.mean_error);
   EXPECT_EQ(foh.warning, "");
   EXPECT_EQ(zoh.warning, "");
   EXPECT_LT(foh.max_error, 3e-3);
@@ -340,7 +341,7 @@ Vec7 solve_tcp(const Arm& arm, ArmKin& k, int tcp, const Vec3& p, const Mat3& R,
 // 0.15 m, hold 2 s; the object must come along and not slip.
 struct PickCase {
   const char* object;
-  double yaw_offset;  // gripper x (finger A to B/C) relative to the object's x axis
+  double yaw_offset;   // gripper x (finger A to B/C) relative to the object's x axis
   double grip_height;  // tcp height above the table
 };
 
@@ -368,9 +369,14 @@ TEST_P(GraspPick, LiftsObject) {
   const Vec7 q_lift = solve_tcp(arm, k, tcp, grasp_at + Vec3(0, 0, 0.15), R, q_grasp);
 
   // Phases: move above, descend, close, lift, hold. Smooth joint-space moves at 50 Hz.
-  struct Phase { Vec7 from, to; double duration, gripper; };
-  const Phase phases[] = {{q0, q_above, 1.5, -0.35}, {q_above, q_grasp, 1.5, -0.35},
-                          {q_grasp, q_grasp, 0.8, 0.9}, {q_grasp, q_lift, 1.2, 0.9},
+  struct Phase {
+    Vec7 from, to;
+    double duration, gripper;
+  };
+  const Phase phases[] = {{q0, q_above, 1.5, -0.35},
+                          {q_above, q_grasp, 1.5, -0.35},
+                          {q_grasp, q_grasp, 0.8, 0.9},
+                          {q_grasp, q_lift, 1.2, 0.9},
                           {q_lift, q_lift, 2.0, 0.9}};
   int phase_no = 0;
   double z_lifted = 0;
@@ -397,19 +403,18 @@ TEST_P(GraspPick, LiftsObject) {
   const Vec3 p_end = Eigen::Map<const Vec3>(d->xpos + 3 * obj);
   const Vec3 tcp_end = Eigen::Map<const Vec3>(d->site_xpos + 3 * tcp);
   const double q_fingers = d->qpos[m->jnt_qposadr[scene_id(m.get(), mjOBJ_JOINT, "gripper_a_1")]];
-  std::printf("[ %s ] lifted %.3f m (tcp %.3f m), slipped %.1e m in a 2 s hold, finger angle %.3f rad\n",
-              c.object, p_end.z() - p_obj.z(), tcp_end.z() - grasp_at.z(), z_lifted - p_end.z(), q_fingers);
-  EXPECT_GT(p_end.z() - p_obj.z(), 0.13);              // came up with the gripper
+  std::printf("[ %s ] lifted %.3f m (tcp %.3f m), slipped %.1e m in a 2 s hold, finger angle %.3f rad\n", c.object,
+              p_end.z() - p_obj.z(), tcp_end.z() - grasp_at.z(), z_lifted - p_end.z(), q_fingers);
+  EXPECT_GT(p_end.z() - p_obj.z(), 0.13);               // came up with the gripper
   EXPECT_LT((p_end - tcp_end).head<2>().norm(), 0.02);  // still between the fingers
-  EXPECT_LT(z_lifted - p_end.z(), 2e-3);               // no slip while held
-  EXPECT_LT(q_fingers, 0.85);                          // stopped by the object, not closed
+  EXPECT_LT(z_lifted - p_end.z(), 2e-3);                // no slip while held
+  EXPECT_LT(q_fingers, 0.85);                           // stopped by the object, not closed
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Objects, GraspPick,
-    ::testing::Values(PickCase{"obj_red_1", 0.0, 0.032}, PickCase{"obj_blue_1", M_PI / 2, 0.035},
-                      PickCase{"obj_green_2", 0.0, 0.035}, PickCase{"obj_red_2", 0.0, 0.04}),
-    [](const ::testing::TestParamInfo<PickCase>& tp) { return std::string(tp.param.object); });
+INSTANTIATE_TEST_SUITE_P(Objects, GraspPick,
+                         ::testing::Values(PickCase{"obj_red_1", 0.0, 0.032}, PickCase{"obj_blue_1", M_PI / 2, 0.035},
+                                           PickCase{"obj_green_2", 0.0, 0.035}, PickCase{"obj_red_2", 0.0, 0.04}),
+                         [](const ::testing::TestParamInfo<PickCase>& tp) { return std::string(tp.param.object); });
 
 }  // namespace
 }  // namespace sa

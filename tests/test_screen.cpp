@@ -63,7 +63,8 @@ TEST(AvoidScreen, LeftOutPointsAreSatisfiedEverywhereInTheBox) {
     for (int sample = 0; sample < 300; ++sample) {
       Vec7 x;
       for (int i = 0; i < kArmDof; ++i)
-        x[i] = sample < 128 ? ((sample >> i) & 1 ? p.hi()[i] : p.lo()[i]) : p.lo()[i] + u(rng) * (p.hi()[i] - p.lo()[i]);
+        x[i] =
+            sample < 128 ? ((sample >> i) & 1 ? p.hi()[i] : p.lo()[i]) : p.lo()[i] + u(rng) * (p.hi()[i] - p.lo()[i]);
       eff_frame_eval(s.arm, k, s.nozzle, x, f);
       for (int i = 0; i < h.size(); ++i)
         if (!is_kept[i]) {
@@ -108,15 +109,14 @@ TEST(AvoidScreen, GivesTheFullSetsSolution) {
   }
 }
 
-// The working set (AvoidConstraint, task.avoid_screening = "working_set") against the full set. Its solution is feasible for every point
-// and leaves out only inactive ones, so it is a KKT point of the full set. With SLSQP (an active-set
-// QP, on which inactive rows have no effect) it is the full set's solution exactly. Ipopt's log
-// barrier feels every row, inactive ones too, so its path depends on the rows: on the fixture (a
-// ring of points around the goal, two local optima on the circle the aim must stay outside) the
-// full set took 45 iterations into the other optimum (cost 17.21), the working set and SLSQP either
-// way end at 17.60. So Ipopt's working-set solution is checked against SLSQP's full-set one.
-// Histories: the fixture's ring plus spread points (the working set at the warm start is final),
-// and one point beyond the near margin at the warm start that the aim runs into (a re-solve).
+// The working set (AvoidConstraint, task.avoid_screening = "working_set") against the full set. Its solution is
+// feasible for every point and leaves out only inactive ones, so it is a KKT point of the full set. With SLSQP (an
+// active-set QP, on which inactive rows have no effect) it is the full set's solution exactly. Ipopt's log barrier
+// feels every row, inactive ones too, so its path depends on the rows: on the fixture (a ring of points around the
+// goal, two local optima on the circle the aim must stay outside) the full set took 45 iterations into the other
+// optimum (cost 17.21), the working set and SLSQP either way end at 17.60. So Ipopt's working-set solution is checked
+// against SLSQP's full-set one. Histories: the fixture's ring plus spread points (the working set at the warm start is
+// final), and one point beyond the near margin at the warm start that the aim runs into (a re-solve).
 TEST(AvoidConstraint, TheWorkingSetGivesAKktPointOfTheFullSet) {
   struct Case {
     const char* what;
@@ -167,10 +167,11 @@ TEST(AvoidConstraint, TheWorkingSetGivesAKktPointOfTheFullSet) {
       p.prepare();
       p.eval(x_work);
       EXPECT_LE(p.violation(), 1e-6) << backend;
-      std::printf("[ %s, %s ] %d of %d rows, %d rounds, iterations full %d working set %d, cost %.9g vs %.9g, "
-                  "max|dx| %.2e\n",
-                  backend, k.what, rows, h.size(), working.rounds(), full.iterations, work.iterations, full.cost,
-                  work.cost, (x_full - x_work).cwiseAbs().maxCoeff());
+      std::printf(
+          "[ %s, %s ] %d of %d rows, %d rounds, iterations full %d working set %d, cost %.9g vs %.9g, "
+          "max|dx| %.2e\n",
+          backend, k.what, rows, h.size(), working.rounds(), full.iterations, work.iterations, full.cost, work.cost,
+          (x_full - x_work).cwiseAbs().maxCoeff());
     }
   }
 }

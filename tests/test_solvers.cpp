@@ -68,15 +68,17 @@ void expect_same_optimum(Problem& p, const Vec7& x0, const char* what) {
   }
   const double dx = (b.x - a.x).cwiseAbs().maxCoeff();
   const double dcost = std::abs(b.s.cost - a.s.cost) / std::max(std::abs(a.s.cost), 1e-12);
-  std::printf("[ %s ] ipopt %d iterations, slsqp %d evaluations; max|dx| %.2e rad, rel. cost diff %.2e, "
-              "cost %.6e\n",
-              what, a.s.iterations, b.s.iterations, dx, dcost, a.s.cost);
+  std::printf(
+      "[ %s ] ipopt %d iterations, slsqp %d evaluations; max|dx| %.2e rad, rel. cost diff %.2e, "
+      "cost %.6e\n",
+      what, a.s.iterations, b.s.iterations, dx, dcost, a.s.cost);
   ::testing::Test::RecordProperty("ipopt_iterations", a.s.iterations);
   ::testing::Test::RecordProperty("slsqp_evaluations", b.s.iterations);
   EXPECT_LT(dx, 2e-5);
   p.eval(b.x);
   const double first_order = 2 * p.gradient().norm() * (b.x - a.x).norm();
-  EXPECT_LT(std::abs(b.s.cost - a.s.cost), first_order + 2e-8 * std::max(std::abs(a.s.cost), 1e-12)) << "rel. " << dcost;
+  EXPECT_LT(std::abs(b.s.cost - a.s.cost), first_order + 2e-8 * std::max(std::abs(a.s.cost), 1e-12))
+      << "rel. " << dcost;
 }
 
 class SameOptimum : public ::testing::TestWithParam<const char*> {};
@@ -98,8 +100,7 @@ TEST_P(SameOptimum, OnTheSprayReferenceCycle) {
 
 std::string mode_test_name(const ::testing::TestParamInfo<const char*>& p) { return p.param; }
 
-INSTANTIATE_TEST_SUITE_P(Modes, SameOptimum, ::testing::Values("direct", "modulation", "constraint"),
-                         mode_test_name);
+INSTANTIATE_TEST_SUITE_P(Modes, SameOptimum, ::testing::Values("direct", "modulation", "constraint"), mode_test_name);
 
 TEST(SameOptimum, OnAGraspProblem) {
   GraspFixture g;
@@ -167,8 +168,8 @@ TEST(Slsqp, WarmStartOutsideTheBoundsIsClamped) {
 TEST(Slsqp, SelectedByNameWithItsOptions) {
   EXPECT_STREQ(make("slsqp")->name(), "slsqp");
   EXPECT_STREQ(make("ipopt")->name(), "ipopt");
-  EXPECT_STREQ(make("slsqp", {"slsqp.ftol_rel=1e-8", "slsqp.xtol_rel=0", "slsqp.ftol_abs=1e-12",
-                              "slsqp.xtol_abs=1e-9", "slsqp.constraint_tol=1e-7"})
+  EXPECT_STREQ(make("slsqp", {"slsqp.ftol_rel=1e-8", "slsqp.xtol_rel=0", "slsqp.ftol_abs=1e-12", "slsqp.xtol_abs=1e-9",
+                              "slsqp.constraint_tol=1e-7"})
                    ->name(),
                "slsqp");
   EXPECT_THROW(make("snopt"), InputError);

@@ -60,7 +60,8 @@ class ShortJob : public ::testing::TestWithParam<Short> {};
 TEST_P(ShortJob, FinishesWithSaneMetrics) {
   const auto [mode, scene] = GetParam();
   const std::string out = temp_dir(std::string("short_") + mode + "_" + scene);
-  const auto m = run(mode, {std::string("scene=") + scene, "operator.points=60", "operator.rows=1", "run.approach_cycles=60"}, out);
+  const auto m = run(
+      mode, {std::string("scene=") + scene, "operator.points=60", "operator.rows=1", "run.approach_cycles=60"}, out);
   EXPECT_TRUE(m["completed"].get<bool>()) << m["stop_reason"];
   EXPECT_EQ(m["cycles"].get<int>(), 60);
   EXPECT_EQ(m["solver"]["failures"].get<int>(), 0);
@@ -91,7 +92,9 @@ TEST_P(ShortJob, FinishesWithSaneMetrics) {
     }
 }
 
-std::string short_name(const ::testing::TestParamInfo<Short>& p) { return std::string(p.param.mode) + "_" + p.param.scene; }
+std::string short_name(const ::testing::TestParamInfo<Short>& p) {
+  return std::string(p.param.mode) + "_" + p.param.scene;
+}
 
 INSTANTIATE_TEST_SUITE_P(Modes, ShortJob,
                          ::testing::Values(Short{"direct", "spray"}, Short{"modulation", "spray"},
@@ -100,7 +103,8 @@ INSTANTIATE_TEST_SUITE_P(Modes, ShortJob,
                          short_name);
 
 // The paper's claim (Fig. 6): input modulation gives more coverage and less overlap than direct
-// control on the full default job. Measured numbers are in the failure message and docs/spraying.md "Results on both walls".
+// control on the full default job. Measured numbers are in the failure message and docs/spraying.md "Results on both
+// walls".
 TEST(SprayClaim, ModulationCoversMoreWithLessOverlapThanDirect) {
   const auto direct = run("direct", {}, temp_dir("full_direct"));
   const auto mod = run("modulation", {}, temp_dir("full_modulation"));
@@ -143,9 +147,11 @@ TEST(SprayClaim, EveryMechanismActsAtItsDefaultsAndReducesOverlap) {
     EXPECT_GT(r["activity"][m.activity].get<double>(), 0.05) << what;
     EXPECT_NE(cycles_without_timing(out), cycles_without_timing(d)) << what;
     if (std::string(m.mode) != "blending" || m.sets[0].find("aggressive") != std::string::npos) {
-      EXPECT_LT(r["coverage"]["overlap_thickness"].get<double>(), 0.9 * overlap) << what << ": " << r["coverage"].dump();
+      EXPECT_LT(r["coverage"]["overlap_thickness"].get<double>(), 0.9 * overlap)
+          << what << ": " << r["coverage"].dump();
       EXPECT_GT(r["activity"]["path_deflection_mean_mm"].get<double>(),
-                direct["activity"]["path_deflection_mean_mm"].get<double>() + 2) << what;
+                direct["activity"]["path_deflection_mean_mm"].get<double>() + 2)
+          << what;
     }
     EXPECT_TRUE(r["acting"]["constraint_can_act"].get<bool>());
     EXPECT_TRUE(r["acting"]["kernel_can_act"].get<bool>());
@@ -167,8 +173,9 @@ TEST(SprayRun, AMechanismThatCannotActIsWarnedAbout) {
   EXPECT_FALSE(m["acting"]["constraint_can_act"].get<bool>());
   EXPECT_EQ(m["activity"]["constraint_active_cycles_fraction"].get<double>(), 0.0);
   ::testing::internal::CaptureStderr();
-  const auto k = run("modulation", {"operator.points=120", "run.approach_cycles=40", "solver.backend=\"slsqp\"",
-                                    "modulation.beta=\"kernel\"", "modulation.cutoff=0.03", "modulation.sigma=0.01"},
+  const auto k = run("modulation",
+                     {"operator.points=120", "run.approach_cycles=40", "solver.backend=\"slsqp\"",
+                      "modulation.beta=\"kernel\"", "modulation.cutoff=0.03", "modulation.sigma=0.01"},
                      temp_dir("cannot_act_kernel"));
   const std::string err_k = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(err_k.find("the kernel (sigma 1.00 cm, cut-off 3.00 cm"), std::string::npos) << err_k;
@@ -182,7 +189,8 @@ TEST(SprayRun, AMechanismThatCannotActIsWarnedAbout) {
 }
 
 TEST(SprayRun, SameSeedGivesIdenticalCycles) {
-  const std::vector<std::string> sets{"operator.points=40", "operator.rows=1", "run.approach_cycles=40", "operator.noise=0.005"};
+  const std::vector<std::string> sets{"operator.points=40", "operator.rows=1", "run.approach_cycles=40",
+                                      "operator.noise=0.005"};
   const std::string a = temp_dir("det_a"), b = temp_dir("det_b"), c = temp_dir("det_c");
   run("modulation", sets, a, 7);
   run("modulation", sets, b, 7);
@@ -193,7 +201,8 @@ TEST(SprayRun, SameSeedGivesIdenticalCycles) {
 
 TEST(SprayRun, RepetitionsReportThePapersTimingStatistics) {
   const std::string out = temp_dir("reps");
-  const auto m = run("constraint", {"operator.points=30", "operator.rows=1", "run.approach_cycles=30", "run.trials=3"}, out);
+  const auto m =
+      run("constraint", {"operator.points=30", "operator.rows=1", "run.approach_cycles=30", "run.trials=3"}, out);
   EXPECT_EQ(m["timing"]["repetitions"].get<int>(), 3);
   EXPECT_GT(m["timing"]["iterations_mean"].get<double>(), 0);
   EXPECT_GT(m["timing"]["solve_wall_mean_variance_s2"].get<double>(), 0);
@@ -206,8 +215,8 @@ TEST(SprayRun, RepetitionsReportThePapersTimingStatistics) {
 
 TEST(SprayRun, BadConfigFailsBeforeWritingAnything) {
   const std::string out = temp_dir("bad");
-  for (const std::string bad : {"task.rho.look_at=-1", "task.psi=0", "operator.rows=0", "no.such.key=1",
-                                "run.dt=0.003", "render.camera=\"nope\"", "render.width=1921", "scene=\"grasp\""}) {
+  for (const std::string bad : {"task.rho.look_at=-1", "task.psi=0", "operator.rows=0", "no.such.key=1", "run.dt=0.003",
+                                "render.camera=\"nope\"", "render.width=1921", "scene=\"grasp\""}) {
     Config c;
     c.set(bad);
     c.set("render.enabled=true");

@@ -84,9 +84,14 @@ TEST(SweepFile, ExpandsCasesGridAndSeedsInOrder) {
   EXPECT_EQ(keys.size(), runs.size());
 
   const auto argv = run_command(s, runs[3], "/bin/sabench", "/tmp/x");
-  const std::vector<std::string> want{"/bin/sabench", "spray", "--set", "operator.points=20", "--set",
-                                      "render.enabled=false", "--set", "modulation.eval=\"direct\"", "--set",
-                                      "mode=\"direct\"", "--set", "scene=\"spray_curved\"", "--seed", "8", "--out", "/tmp/x"};
+  const std::vector<std::string> want{"/bin/sabench", "spray",
+                                      "--set",        "operator.points=20",
+                                      "--set",        "render.enabled=false",
+                                      "--set",        "modulation.eval=\"direct\"",
+                                      "--set",        "mode=\"direct\"",
+                                      "--set",        "scene=\"spray_curved\"",
+                                      "--seed",       "8",
+                                      "--out",        "/tmp/x"};
   EXPECT_EQ(argv, want);
   EXPECT_EQ(shell_line({"a", "mode=\"x\"", "it's"}), "a 'mode=\"x\"' 'it'\\''s'");
 }
@@ -134,7 +139,8 @@ TEST(SweepFile, ErrorsNameFileLineAndKey) {
   e = load_error("experiment = \"spray\"\nseeds = [1, 1]\n");
   EXPECT_NE(e.find("listed twice"), std::string::npos) << e;
   e = load_error("experiment = \"grasp\"\ntrials = 5\n");  // the old name, refused with the new one
-  EXPECT_NE(e.find(":2: key 'trials': renamed: the trials of a run are the config key run.trials"), std::string::npos) << e;
+  EXPECT_NE(e.find(":2: key 'trials': renamed: the trials of a run are the config key run.trials"), std::string::npos)
+      << e;
   e = load_error("experiment = \"grasp\"\n[quick]\ntrials = 1\n");
   EXPECT_NE(e.find(":3: key 'quick.trials': renamed"), std::string::npos) << e;
   e = load_error("experiment = \"paint\"\n");
@@ -181,8 +187,8 @@ TEST(SweepResults, TimingColumns) {
   for (const char* t : {"wall_s", "run_time_s", "solver.setup_wall_s.median", "solver.solve_cpu_s.max", "setup_wall_s",
                         "timing.setup_wall_mean_variance_s2", "solver.over_period_cycles"})
     EXPECT_TRUE(is_timing_name(t)) << t;
-  for (const char* m : {"coverage.coverage", "completion_time_s.mean", "solver.iterations_mean", "timing.iterations_std",
-                        "activity.gA_norm_mean_mm", "tracking_error_mean_rad"})
+  for (const char* m : {"coverage.coverage", "completion_time_s.mean", "solver.iterations_mean",
+                        "timing.iterations_std", "activity.gA_norm_mean_mm", "tracking_error_mean_rad"})
     EXPECT_FALSE(is_timing_name(m)) << m;
 }
 
@@ -195,7 +201,8 @@ namespace {
 namespace cfs = std::filesystem;
 
 // A reproduce root with one sweep "s" of two runs, by hand.
-void fake_root(const std::string& root, const std::string& coverage, const std::string& digest, const std::string& solve) {
+void fake_root(const std::string& root, const std::string& coverage, const std::string& digest,
+               const std::string& solve) {
   cfs::create_directories(root + "/s");
   std::ofstream(root + "/s/sweep.json") << R"({"sweep": "s", "hash": "abc", "runs": 2, "file": "/abs/bench/s.toml"})";
   std::ofstream(root + "/s/summary.json") << "{}\n";
@@ -203,7 +210,8 @@ void fake_root(const std::string& root, const std::string& coverage, const std::
   std::ofstream(root + "/s/runs.csv") << "run,status,mode,seed,coverage.coverage,cycles_digest,error\n"
                                       << "0000,ok,direct,1," << coverage << "," << digest << ",\n"
                                       << "0001,ok,modulation,1,0.5,\"d,2\",\n";
-  std::ofstream(root + "/s/runs_timing.csv") << "run,solver.solve_cpu_s.median,wall_s\n0000," << solve << ",3\n0001,0.002,3\n";
+  std::ofstream(root + "/s/runs_timing.csv")
+      << "run,solver.solve_cpu_s.median,wall_s\n0000," << solve << ",3\n0001,0.002,3\n";
   std::ofstream(root + "/REPORT.md") << "report\n";
 }
 
@@ -234,7 +242,8 @@ TEST(Compare, EqualWithinToleranceAndDifferingValuesDigestsAndTimingBands) {
   c = reference_compare(base + "/other", base + "/ref");
   EXPECT_FALSE(c.matches());
   EXPECT_EQ(c.sweeps[0].values_differ, 1);
-  EXPECT_NE(c.markdown().find("run 0000 coverage.coverage: 0.961 (reference) vs 0.955"), std::string::npos) << c.markdown();
+  EXPECT_NE(c.markdown().find("run 0000 coverage.coverage: 0.961 (reference) vs 0.955"), std::string::npos)
+      << c.markdown();
   EXPECT_NE(c.markdown().find("DIFFER"), std::string::npos);
 
   // A sweep the reference lacks is new; the reference is never written over a foreign directory.
@@ -249,7 +258,8 @@ TEST(Compare, EqualWithinToleranceAndDifferingValuesDigestsAndTimingBands) {
   std::ofstream(base + "/cut/s/runs.csv") << "run,status,mode,seed,coverage.coverage,cycles_digest,error\n";
   c = reference_compare(base + "/same", base + "/cut");
   EXPECT_FALSE(c.matches());
-  EXPECT_NE(c.markdown().find("missing: the reference's runs.csv has 0 rows (0 runs) of the sweep's 2"), std::string::npos)
+  EXPECT_NE(c.markdown().find("missing: the reference's runs.csv has 0 rows (0 runs) of the sweep's 2"),
+            std::string::npos)
       << c.markdown();
   cfs::remove(base + "/same/s/summary.json");
   c = reference_compare(base + "/same", base + "/ref");

@@ -77,7 +77,12 @@ TEST_F(TermJacobians, EffAxisAlign) {
 
 TEST_F(TermJacobians, StandoffDist) {
   StandoffDist t;
-  EXPECT_LT(worst_error(t, [&] { t.p = random_point(); t.delta = 0.3; }), kTol);
+  EXPECT_LT(worst_error(t,
+                        [&] {
+                          t.p = random_point();
+                          t.delta = 0.3;
+                        }),
+            kTol);
 }
 
 TEST_F(TermJacobians, Nominal) {
@@ -92,16 +97,22 @@ TEST_F(TermJacobians, MotionSmooth) {
 
 TEST_F(TermJacobians, GazeAt) {
   GazeAt t;
-  EXPECT_LT(worst_error(t, [&] { t.p = random_point(); t.psi = 0.4; }), kTol);
+  EXPECT_LT(worst_error(t,
+                        [&] {
+                          t.p = random_point();
+                          t.psi = 0.4;
+                        }),
+            kTol);
 }
 
 TEST_F(TermJacobians, AvoidLookAtSphere) {
   std::vector<Vec3> pts(20);
   AvoidLookAtSphere t;
-  EXPECT_LT(worst_error(t, [&] {
-              for (auto& p : pts) p = random_point();
-              t.points = pts;
-            }),
+  EXPECT_LT(worst_error(t,
+                        [&] {
+                          for (auto& p : pts) p = random_point();
+                          t.points = pts;
+                        }),
             kTol);
 }
 

@@ -35,9 +35,11 @@ struct TempDir {
 
 // key=value lines of ffprobe for the video stream (frames counted by decoding) and the container.
 std::map<std::string, std::string> probe(const fs::path& file) {
-  const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                          "stream=codec_name,width,height,nb_read_frames,avg_frame_rate:format=duration "
-                          "-of default=noprint_wrappers=1 '" + file.string() + "'";
+  const std::string cmd =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,width,height,nb_read_frames,avg_frame_rate:format=duration "
+      "-of default=noprint_wrappers=1 '" +
+      file.string() + "'";
   std::map<std::string, std::string> out;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return out;

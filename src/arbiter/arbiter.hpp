@@ -32,15 +32,15 @@ inline constexpr int kMaxGoals = 16;
 
 // What an autonomous policy would command this cycle (Task::policy), in the task space.
 struct Autonomy {
-  bool has_point = false;     // p: the point it is going to now (a waypoint)
+  bool has_point = false;  // p: the point it is going to now (a waypoint)
   Vec3 p = Vec3::Zero();
   bool has_step = false;      // its command, of the same kind as the operator's h_t - phi_t: a
   Vec3 step = Vec3::Zero();   // displacement this cycle, bounded like the operator's
   bool has_rotation = false;  // R: its orientation goal (tasks with one)
   Mat3 R = Mat3::Identity();
-  double confidence = 0;      // in the goal it predicts, [0, 1]
-  int goal = -1;              // which goal (the task's index), -1 none
-  int n_goals = 0;            // hindsight: every candidate goal (kPolicyGoals)
+  double confidence = 0;  // in the goal it predicts, [0, 1]
+  int goal = -1;          // which goal (the task's index), -1 none
+  int n_goals = 0;        // hindsight: every candidate goal (kPolicyGoals)
   std::array<GoalAssist, kMaxGoals> goals{};
 };
 
@@ -49,16 +49,22 @@ struct Autonomy {
 // kPolicyPoint asks for the point and the step, kPolicyGoals for every goal's GoalAssist;
 // kPolicyClosest for the goal of the paper's closest-object rule (input modulation's g_t, eq. 8)
 // instead of the task's predictor.
-enum PolicyNeed : unsigned { kPolicyNone = 0, kPolicyRotation = 1, kPolicyPoint = 2, kPolicyGoals = 4, kPolicyClosest = 8 };
+enum PolicyNeed : unsigned {
+  kPolicyNone = 0,
+  kPolicyRotation = 1,
+  kPolicyPoint = 2,
+  kPolicyGoals = 4,
+  kPolicyClosest = 8
+};
 
 struct ArbiterIn {
-  Vec3 phi = Vec3::Zero();      // phi_t
-  Vec3 h = Vec3::Zero();        // h_t
-  Mat3 R_h = Mat3::Identity();  // the orientation the operator commands (tasks with one)
+  Vec3 phi = Vec3::Zero();        // phi_t
+  Vec3 h = Vec3::Zero();          // h_t
+  Mat3 R_h = Mat3::Identity();    // the orientation the operator commands (tasks with one)
   Mat3 R_phi = Mat3::Identity();  // the effector's orientation, perceived
-  const History* e = nullptr;   // e_{0:t}
-  Autonomy a;                   // the policy's command, as far as policy_need() asked for it
-  double dt = 0;                // the control period, s
+  const History* e = nullptr;     // e_{0:t}
+  Autonomy a;                     // the policy's command, as far as policy_need() asked for it
+  double dt = 0;                  // the control period, s
 };
 
 struct ArbiterOut {

@@ -32,11 +32,20 @@ struct BlendingParams {
 };
 
 void blending_keys(KeyVisitor& v, BlendingParams& p) {
-  v.choice(p.arbitration, {"blending.arbitration", "", "the arbitration function: margin (Javdani et al.'s threshold on p1 - p2), or D&S's timid or aggressive ramp"},
-           {"margin", "timid", "aggressive"});
-  v.number(p.c0, {"blending.confidence_low", "1", "confidence at or below which alpha is 0 (margin: 0.4, Javdani et al. 2018)"}, kFraction, "the variant");
-  v.number(p.c1, {"blending.confidence_high", "1", "ramps: confidence from which alpha is alpha_max"}, kFraction, "the variant");
-  v.number(p.alpha_max, {"blending.alpha_max", "1", "the largest arbitration weight (margin: 0.5, the convex form of u_H + u_A)"}, kFraction, "the variant");
+  v.choice(
+      p.arbitration,
+      {"blending.arbitration", "",
+       "the arbitration function: margin (Javdani et al.'s threshold on p1 - p2), or D&S's timid or aggressive ramp"},
+      {"margin", "timid", "aggressive"});
+  v.number(
+      p.c0,
+      {"blending.confidence_low", "1", "confidence at or below which alpha is 0 (margin: 0.4, Javdani et al. 2018)"},
+      kFraction, "the variant");
+  v.number(p.c1, {"blending.confidence_high", "1", "ramps: confidence from which alpha is alpha_max"}, kFraction,
+           "the variant");
+  v.number(p.alpha_max,
+           {"blending.alpha_max", "1", "the largest arbitration weight (margin: 0.5, the convex form of u_H + u_A)"},
+           kFraction, "the variant");
 }
 
 class Blending final : public Arbiter {
@@ -76,21 +85,22 @@ class Blending final : public Arbiter {
   double c0_ = 0, c1_ = 1, alpha_max_ = 1;
 };
 
-const bool registered = arbiter_register(
-    {"blending", "policy blending (Dragan & Srinivasa 2013): (1 - alpha) u_H + alpha u_A, commands of one kind, alpha from the confidence",
-     [](KeyVisitor& v) {
-       modulation_params_keys(v);
-       BlendingParams p;
-       blending_keys(v, p);
-     },
-     [](const KeySource& s) -> std::unique_ptr<Arbiter> {
-       BlendingParams p;
-       s.read([&](KeyVisitor& v) { blending_keys(v, p); });
-       return std::make_unique<Blending>(modulation_params(s), p);
-     },
-     {},
-     {},
-     "alpha_nonzero_cycles_fraction"});
+const bool registered = arbiter_register({"blending",
+                                          "policy blending (Dragan & Srinivasa 2013): (1 - alpha) u_H + alpha u_A, "
+                                          "commands of one kind, alpha from the confidence",
+                                          [](KeyVisitor& v) {
+                                            modulation_params_keys(v);
+                                            BlendingParams p;
+                                            blending_keys(v, p);
+                                          },
+                                          [](const KeySource& s) -> std::unique_ptr<Arbiter> {
+                                            BlendingParams p;
+                                            s.read([&](KeyVisitor& v) { blending_keys(v, p); });
+                                            return std::make_unique<Blending>(modulation_params(s), p);
+                                          },
+                                          {},
+                                          {},
+                                          "alpha_nonzero_cycles_fraction"});
 
 }  // namespace
 

@@ -29,13 +29,14 @@ class Constrained final : public Arbiter {
   HistoryConstraint* rows_ = nullptr;
 };
 
-const bool registered = arbiter_register({"constraint", "inequality constraints: u_t = g_H(h_t), e_{0:t} as constraint rows (eq. 14)", modulation_params_keys,
-                                          [](const KeySource& s) -> std::unique_ptr<Arbiter> {
-                                            return std::make_unique<Constrained>(modulation_params(s));
-                                          },
-                                          {"task.avoid_radius"},
-                                          {},
-                                          "constraint_active_cycles_fraction"});
+const bool registered = arbiter_register(
+    {"constraint",
+     "inequality constraints: u_t = g_H(h_t), e_{0:t} as constraint rows (eq. 14)",
+     modulation_params_keys,
+     [](const KeySource& s) -> std::unique_ptr<Arbiter> { return std::make_unique<Constrained>(modulation_params(s)); },
+     {"task.avoid_radius"},
+     {},
+     "constraint_active_cycles_fraction"});
 
 }  // namespace
 

@@ -21,10 +21,9 @@ class Direct final : public Arbiter {
   Modulation mod_;
 };
 
-const bool registered = arbiter_register({"direct", "direct control: u_t = g_H(h_t)", modulation_params_keys,
-                                          [](const KeySource& s) -> std::unique_ptr<Arbiter> {
-                                            return std::make_unique<Direct>(modulation_params(s));
-                                          }});
+const bool registered = arbiter_register(
+    {"direct", "direct control: u_t = g_H(h_t)", modulation_params_keys,
+     [](const KeySource& s) -> std::unique_ptr<Arbiter> { return std::make_unique<Direct>(modulation_params(s)); }});
 
 }  // namespace
 

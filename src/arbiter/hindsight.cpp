@@ -29,8 +29,11 @@ struct HindsightParams {
 };
 
 void hindsight_keys(KeyVisitor& v, HindsightParams& p) {
-  v.choice(p.orientation, {"hindsight.orientation", "", "the orientation goal: goal (the predicted goal's g_t, eq. 8) or policy (Javdani et al.'s sum_g p(g) omega_g)"},
-           {"goal", "policy"});
+  v.choice(
+      p.orientation,
+      {"hindsight.orientation", "",
+       "the orientation goal: goal (the predicted goal's g_t, eq. 8) or policy (Javdani et al.'s sum_g p(g) omega_g)"},
+      {"goal", "policy"});
 }
 
 class Hindsight final : public Arbiter {
@@ -64,21 +67,22 @@ class Hindsight final : public Arbiter {
   bool policy_rotation_;
 };
 
-const bool registered = arbiter_register(
-    {"hindsight", "hindsight optimisation (Javdani et al. 2015/2018): u_t = u_H + sum_g p(g) u_A,g",
-     [](KeyVisitor& v) {
-       modulation_params_keys(v);
-       HindsightParams p;
-       hindsight_keys(v, p);
-     },
-     [](const KeySource& s) -> std::unique_ptr<Arbiter> {
-       HindsightParams p;
-       s.read([&](KeyVisitor& v) { hindsight_keys(v, p); });
-       return std::make_unique<Hindsight>(modulation_params(s), p);
-     },
-     {},
-     {},
-     "gA_nonzero_cycles_fraction"});
+const bool registered =
+    arbiter_register({"hindsight",
+                      "hindsight optimisation (Javdani et al. 2015/2018): u_t = u_H + sum_g p(g) u_A,g",
+                      [](KeyVisitor& v) {
+                        modulation_params_keys(v);
+                        HindsightParams p;
+                        hindsight_keys(v, p);
+                      },
+                      [](const KeySource& s) -> std::unique_ptr<Arbiter> {
+                        HindsightParams p;
+                        s.read([&](KeyVisitor& v) { hindsight_keys(v, p); });
+                        return std::make_unique<Hindsight>(modulation_params(s), p);
+                      },
+                      {},
+                      {},
+                      "gA_nonzero_cycles_fraction"});
 
 }  // namespace
 

@@ -47,8 +47,8 @@ void run_compare(const CompareArgs& a) {
     std::cout << "compare --update: " << a.ref << " is now the reference of " << a.fresh << "\n";
   }
   if (!a.report.empty())
-    write_text_atomic(a.report, std::string(kReportFormat.magic) + "\n# " + a.fresh + " against the reference " + a.ref +
-                                    "\n\n" + md);
+    write_text_atomic(a.report, std::string(kReportFormat.magic) + "\n# " + a.fresh + " against the reference " +
+                                    a.ref + "\n\n" + md);
   std::cout.flush();
   if (!a.update && !c.matches()) std::exit(kExitRuntime);
 }
@@ -62,13 +62,15 @@ void add_compare_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("compare", "Compare a reproduce output with the committed reference (results/)");
   cmd->add_option("fresh", args->fresh, "A reproduce output root (sabench reproduce --out DIR)")->required();
   cmd->add_option("reference", args->ref, "The reference root")->capture_default_str();
-  cmd->add_option("--rel-tol", args->o.rel_tol, "Relative tolerance for values (floating point of another CPU or build)")
+  cmd->add_option("--rel-tol", args->o.rel_tol,
+                  "Relative tolerance for values (floating point of another CPU or build)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--timing-band", args->o.timing_band, "Timings within this factor of the reference count as in band")
       ->check(CLI::Range(1.0, 1e6))
       ->capture_default_str();
-  cmd->add_option("--report", args->report, "Also write the table to this Markdown file (.md; new, or a report sabench wrote)")
+  cmd->add_option("--report", args->report,
+                  "Also write the table to this Markdown file (.md; new, or a report sabench wrote)")
       ->check(path_arg(true));
   cmd->add_flag("--update", args->update, "Make the fresh run the reference (writes only the reference's files)");
   cmd->callback([args] { run_compare(*args); });

@@ -46,8 +46,8 @@ void run_config(const ConfigArgs& a) {
   }
   for (std::size_t i = 0; i < which.size(); ++i)
     std::cout << (i ? "\n" : "")
-              << schema_toml(experiment_schema_of(which[i]), "sabench " + which[i] + ": every config key (sabench " +
-                                                                 which[i] + " --config FILE)");
+              << schema_toml(experiment_schema_of(which[i]),
+                             "sabench " + which[i] + ": every config key (sabench " + which[i] + " --config FILE)");
 }
 
 }  // namespace
@@ -57,7 +57,8 @@ namespace {
 void add_config_command(CLI::App& app) {
   auto args = std::make_shared<ConfigArgs>();
   CLI::App* cmd = app.add_subcommand("config", "Print every config key with its default, range, unit and meaning");
-  cmd->add_option("experiment", args->experiment, "An experiment (default: every one)")->check(CLI::IsMember(experiment_names()));
+  cmd->add_option("experiment", args->experiment, "An experiment (default: every one)")
+      ->check(CLI::IsMember(experiment_names()));
   cmd->add_flag("--modes", args->modes, "List the modes (registered arbiters) instead: name, meaning, activity signal");
   cmd->add_option("--format", args->format, "toml (a config file to start from) or json")
       ->check(CLI::IsMember({"toml", "json"}))

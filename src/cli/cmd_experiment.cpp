@@ -18,7 +18,7 @@ namespace {
 struct ExperimentArgs {
   RunOptions run;
   std::string mode;
-  int trials = 0;  // 0: run.trials as the config has it
+  int trials = 0;                            // 0: run.trials as the config has it
   std::map<std::string, std::string> flags;  // the experiment's shorthands, by flag
   bool check = false;
   RunView view{true, ""};
@@ -63,7 +63,8 @@ void add_experiment_command(CLI::App& app, const ExperimentDef& def) {
   };
   cmd->add_option("--mode", args->mode, "The arbiter (config key mode; default " + default_of("mode") + ")")
       ->check(choice_arg(arbiter_names(), "a mode"));
-  cmd->add_option("--trials", args->trials, "Trials in the run (config key run.trials; default " + default_of("run.trials") + ")")
+  cmd->add_option("--trials", args->trials,
+                  "Trials in the run (config key run.trials; default " + default_of("run.trials") + ")")
       ->check(CLI::Range(1, 100000));
   std::map<std::string, CLI::Option*> added;
   for (const ExperimentFlag& f : def.flags) {

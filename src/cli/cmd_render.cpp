@@ -72,8 +72,7 @@ void run_render(const RenderArgs& a) {
     output_parents_remove(made);
     throw;
   }
-  std::cout << "wrote " << o.out << " (" << width << "x" << height << ", " << scene << ", camera "
-            << camera << ")\n";
+  std::cout << "wrote " << o.out << " (" << width << "x" << height << ", " << scene << ", camera " << camera << ")\n";
 }
 
 }  // namespace

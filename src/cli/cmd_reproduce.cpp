@@ -24,8 +24,8 @@ namespace sa {
 namespace {
 
 // The sweeps, in bench/: the paper's figures first, then those that go beyond it.
-const char* const kSweeps[] = {"fig6", "fig7", "fig4", "walls", "g_a_eval", "history", "spray_tradeoff",
-                               "grasp_profiles", "grasp_sensitivity"};
+const char* const kSweeps[] = {
+    "fig6", "fig7", "fig4", "walls", "g_a_eval", "history", "spray_tradeoff", "grasp_profiles", "grasp_sensitivity"};
 
 struct ReproduceArgs {
   bool quick = false, fresh = false, figures = true;
@@ -42,7 +42,8 @@ void run_reproduce(const ReproduceArgs& a) {
   if (output_dir_exists(root, /*follow_link=*/true) && !std::filesystem::is_empty(root, ec)) {
     const auto j = nlohmann::json::parse(read_text(root + "/reproduce.json"), nullptr, /*allow_exceptions=*/false);
     if (!j.is_object() || !j.contains("sweeps"))
-      throw InputError("--out '" + root + "' is not empty and holds no reproduce.json of an earlier sabench reproduce: " +
+      throw InputError("--out '" + root +
+                       "' is not empty and holds no reproduce.json of an earlier sabench reproduce: " +
                        "give a new or empty directory");
   }
   // Load every sweep file first: a bad one is reported before anything runs.
@@ -68,8 +69,12 @@ void run_reproduce(const ReproduceArgs& a) {
     std::cout << "== " << s.name << ": " << s.description << "\n" << std::flush;
     const SweepOutcome r = sweep_run(s, o);
     const int code = sweep_report(s, o, r);
-    log.push_back({{"sweep", s.name}, {"runs", r.in_shard}, {"skipped", r.skipped}, {"ran", r.ran},
-                   {"failed", r.failed}, {"wall_s", r.wall_s}});
+    log.push_back({{"sweep", s.name},
+                   {"runs", r.in_shard},
+                   {"skipped", r.skipped},
+                   {"ran", r.ran},
+                   {"failed", r.failed},
+                   {"wall_s", r.wall_s}});
     if (r.signal) {
       std::cerr << "sabench: reproduce interrupted; resume with: sabench reproduce" << (a.quick ? " --quick" : "")
                 << (a.out.empty() ? "" : " --out " + a.out) << "\n";
@@ -82,8 +87,11 @@ void run_reproduce(const ReproduceArgs& a) {
   const double sweeps_s = now_s() - t0;
   std::vector<std::string> cmd{"sabench", "reproduce"};
   if (a.quick) cmd.push_back("--quick");
-  nlohmann::json info = {{"command", shell_line(cmd)}, {"quick", a.quick}, {"sweeps", log},
-                         {"sweeps_wall_s", sweeps_s}, {"context", machine_context()}};
+  nlohmann::json info = {{"command", shell_line(cmd)},
+                         {"quick", a.quick},
+                         {"sweeps", log},
+                         {"sweeps_wall_s", sweeps_s},
+                         {"context", machine_context()}};
   write_text_atomic(root + "/reproduce.json", info.dump(2) + "\n");
   if (a.figures) {
     const std::string py = "/usr/bin/python3 " + shell_line({src + "/scripts/make-figures"}) + " " + shell_line({root});
@@ -110,7 +118,8 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_flag("--quick", args->quick, "Small versions of the sweeps (about a minute); default --out out/quick");
   cmd->add_option("--jobs,-j", args->jobs, "Runs at a time (default: each sweep file's jobs, else the number of cores)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_option("--out", args->out, "Results root (default out/reproduce, out/quick with --quick); never the committed reference")
+  cmd->add_option("--out", args->out,
+                  "Results root (default out/reproduce, out/quick with --quick); never the committed reference")
       ->check(path_arg(true));
   cmd->add_flag("--fresh", args->fresh, "Discard earlier results of the sweeps first");
   cmd->add_flag("!--no-figures", args->figures, "Skip scripts/make-figures");

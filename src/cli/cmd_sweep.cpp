@@ -43,15 +43,18 @@ int sweep_report(const SweepFile& s, const SweepOptions& o, const SweepOutcome& 
     return kExitUsage;
   }
   if (r.signal) {
-    std::cerr << "sabench: interrupted by " << (r.signal == SIGINT ? "SIGINT" : r.signal == SIGTERM ? "SIGTERM" : "SIGHUP") << ": "
-              << r.skipped + r.ran + r.failed << " of " << r.in_shard << " runs are done and kept; "
-              << r.discarded << " run" << (r.discarded == 1 ? "" : "s") << " in progress discarded. Resume with: "
-              << sweep_resume_command(s, o) << "\n";
+    std::cerr << "sabench: interrupted by "
+              << (r.signal == SIGINT    ? "SIGINT"
+                  : r.signal == SIGTERM ? "SIGTERM"
+                                        : "SIGHUP")
+              << ": " << r.skipped + r.ran + r.failed << " of " << r.in_shard << " runs are done and kept; "
+              << r.discarded << " run" << (r.discarded == 1 ? "" : "s")
+              << " in progress discarded. Resume with: " << sweep_resume_command(s, o) << "\n";
     return 128 + r.signal;
   }
   if (r.failed) {
-    std::cerr << "sabench: " << r.failed << " run" << (r.failed == 1 ? "" : "s") << " failed (status in "
-              << o.out << "/runs.csv, logs in " << o.out << "/logs/); rerunning the command retries them\n";
+    std::cerr << "sabench: " << r.failed << " run" << (r.failed == 1 ? "" : "s") << " failed (status in " << o.out
+              << "/runs.csv, logs in " << o.out << "/logs/); rerunning the command retries them\n";
     return kExitRuntime;
   }
   return kExitOk;
@@ -81,20 +84,23 @@ namespace {
 
 void add_sweep_command(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
-  CLI::App* cmd = app.add_subcommand("sweep", "Run a sweep file (bench/NAME.toml): parameters x seeds, in parallel, resumable");
+  CLI::App* cmd =
+      app.add_subcommand("sweep", "Run a sweep file (bench/NAME.toml): parameters x seeds, in parallel, resumable");
   cmd->add_option("file", args->file, "Sweep file, e.g. bench/fig6.toml")->required()->check(path_arg(false));
   cmd->add_option("--jobs,-j", args->jobs, "Runs at a time (default: the sweep file's jobs, else the number of cores)")
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--max-jobs", args->max_jobs,
                   "At most this many runs at a time, whatever --jobs or the sweep file say (e.g. a batch job's CPUs)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_option("--shard", args->shard, "Run only slice I of N (I from 1), e.g. --shard 2/4; join with sabench merge (default 1/1: all)");
+  cmd->add_option("--shard", args->shard,
+                  "Run only slice I of N (I from 1), e.g. --shard 2/4; join with sabench merge (default 1/1: all)");
   cmd->add_option("--out", args->out, "Output directory (default out/NAME, out/quick/NAME with --quick)")
       ->check(path_arg(true));
   cmd->add_flag("--quick", args->quick, "Apply the sweep file's [quick] overrides (a small version of the sweep)");
   cmd->add_flag("--fresh", args->fresh, "Discard earlier results in the output directory first");
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
-  cmd->add_flag("--video", args->video, "The first seed's run of each setting records video.mp4 into its run directory");
+  cmd->add_flag("--video", args->video,
+                "The first seed's run of each setting records video.mp4 into its run directory");
   cmd->callback([args] { run_sweep(*args); });
 }
 

@@ -14,7 +14,9 @@ void add_run_options(CLI::App* cmd, RunOptions& o, const std::string& out_help, 
       ->check(path_arg(false))
       ->check(CLI::ExistingFile)
       ->check(regular_file_arg());
-  cmd->add_option("--set", o.sets, "Override a config key: --set dotted.key=value (repeatable; sabench config lists every key with its default)");
+  cmd->add_option(
+      "--set", o.sets,
+      "Override a config key: --set dotted.key=value (repeatable; sabench config lists every key with its default)");
   CLI::Option* out = cmd->add_option("--out", o.out, out_help)->check(path_arg(true));
   if (!out_optional) out->required();
   if (with_seed)
@@ -27,7 +29,8 @@ void add_view_options(CLI::App* cmd, RunView& v) {
                   "Record a video of the (first) episode, 25 frames per simulated second (ffmpeg): a bare file "
                   "name goes into --out")
       ->check(path_arg(true));
-  cmd->add_flag("--quiet", [&v](std::int64_t) { v.progress = false; }, "No progress on stderr");
+  cmd->add_flag(
+      "--quiet", [&v](std::int64_t) { v.progress = false; }, "No progress on stderr");
 }
 
 Config load_config(const RunOptions& o) {

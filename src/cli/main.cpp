@@ -34,7 +34,9 @@ int main(int argc, char** argv) try {
 
   CLI::App app{"sabench: benchmark harness for shared autonomy (Mower et al., RO-MAN 2019)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", [] { return sa::version_text(); }, "Print the version, git revision and library versions, then exit");
+  app.set_version_flag(
+      "--version", [] { return sa::version_text(); },
+      "Print the version, git revision and library versions, then exit");
   for (const sa::SubcommandDef& d : sa::Registry<sa::SubcommandDef>::all()) d.add(app);
 
   int code = sa::kExitOk;

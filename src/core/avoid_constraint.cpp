@@ -10,7 +10,8 @@ namespace {
 
 // Distance from being active, m, within which a point joins the working set: more than the aim
 // point moves in a cycle (8.8 mm in the default job), so a re-solve is rare (none in the default
-// job; 3 mm and 2 cm gave the same iterations there). A failed solve ends the rounds (the cycle then sends the clamped iterate, as always).
+// job; 3 mm and 2 cm gave the same iterations there). A failed solve ends the rounds (the cycle then sends the clamped
+// iterate, as always).
 constexpr double kNear = 0.01;
 // Slack on the cell test, m: the bound is exact, the arithmetic is not.
 constexpr double kRoundoff = 1e-9;

@@ -27,8 +27,7 @@ double AvoidScreen::margin(const Vec3& e) const {
   return m;
 }
 
-std::span<const Vec3> AvoidScreen::select(const History& e, double r, const Vec7& x_t, const Vec7& lo,
-                                          const Vec7& hi) {
+std::span<const Vec3> AvoidScreen::select(const History& e, double r, const Vec7& x_t, const Vec7& lo, const Vec7& hi) {
   eff_frame_eval(arm_, kin_, site_, x_t, f_);
   delta_ = (hi - x_t).cwiseMax(x_t - lo).cwiseMax(0.0);
   const double turn = delta_.sum();  // bound on how far the axis direction can turn

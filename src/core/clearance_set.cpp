@@ -15,12 +15,13 @@ void pair_jacobian(const EffFrame& f, const ClearanceSet& s, const ClearancePair
   J = n.transpose() * Jc;
 }
 
-void add_pair_curvature(const EffFrame& f, const ClearanceSet& s, const ClearancePair& p, const Vec3& c,
-                        const Vec3& n, double w, Curvature& cv) {
+void add_pair_curvature(const EffFrame& f, const ClearanceSet& s, const ClearancePair& p, const Vec3& c, const Vec3& n,
+                        double w, Curvature& cv) {
   if (w == 0) return;
   Jac3 Jc;
   sphere_jacobian(*f.arm, *f.kin, s.spheres[static_cast<std::size_t>(p.sphere)], c, Jc);
-  cv.outer.noalias() += Jc.transpose() * (w * shape_distance_hessian(s.shapes[static_cast<std::size_t>(p.shape)], c)) * Jc;
+  cv.outer.noalias() +=
+      Jc.transpose() * (w * shape_distance_hessian(s.shapes[static_cast<std::size_t>(p.shape)], c)) * Jc;
   if (cv.second_order) add_chain_hessian(f.Jw(), w * n, Jc, cv.kin);
 }
 

@@ -36,7 +36,7 @@ double pair_clearance(const EffFrame& f, const ClearanceSet& s, const ClearanceP
 void pair_jacobian(const EffFrame& f, const ClearanceSet& s, const ClearancePair& p, const Vec3& c, const Vec3& n,
                    Eigen::Ref<RowJac> J);
 // Adds w d^2 d to cv, d the pair's clearance: outer J_c^T (d^2 dist) J_c, second order n . d^2 c.
-void add_pair_curvature(const EffFrame& f, const ClearanceSet& s, const ClearancePair& p, const Vec3& c,
-                        const Vec3& n, double w, Curvature& cv);
+void add_pair_curvature(const EffFrame& f, const ClearanceSet& s, const ClearancePair& p, const Vec3& c, const Vec3& n,
+                        double w, Curvature& cv);
 
 }  // namespace sa

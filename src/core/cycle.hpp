@@ -14,7 +14,7 @@ namespace sa {
 struct CycleReport {
   double setup_s = 0, solve_s = 0;          // wall time of each phase
   double setup_cpu_s = 0, solve_cpu_s = 0;  // thread CPU time of each phase
-  int n_points = 0;    // points of e_{0:t} in the scene
+  int n_points = 0;                         // points of e_{0:t} in the scene
   SolveStats solve;
   bool clamped = false;    // not converged: the last iterate clamped into the bounds was sent
   bool held = false;       // the command holds x_t

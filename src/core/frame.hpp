@@ -9,10 +9,10 @@
 namespace sa {
 
 struct EffFrame {
-  Vec7 x = Vec7::Zero();  // joint state this frame was evaluated at
-  Vec3 o = Vec3::Zero();  // effector position (world)
+  Vec7 x = Vec7::Zero();      // joint state this frame was evaluated at
+  Vec3 o = Vec3::Zero();      // effector position (world)
   Mat3 R = Mat3::Identity();  // effector rotation; column 2 is the approach (spray) axis
-  Jac6 J = Jac6::Zero();  // rows 0-2 d o / dx, rows 3-5 angular velocity / dx (world)
+  Jac6 J = Jac6::Zero();      // rows 0-2 d o / dx, rows 3-5 angular velocity / dx (world)
   // The evaluation itself, for terms that read other bodies than the effector (arm_body_pos,
   // arm_point_jacobian): null in a frame built by hand.
   const Arm* arm = nullptr;

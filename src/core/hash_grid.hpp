@@ -48,7 +48,8 @@ class HashGrid {
   void for_each_cell(F&& f) const {
     const double half_diagonal = 0.5 * std::sqrt(3.0) * cell_;
     for (const auto& [k, indices] : cells_) {
-      const Vec3 centre(cell_ * (static_cast<double>(decode(k)) + 0.5), cell_ * (static_cast<double>(decode(k >> 21)) + 0.5),
+      const Vec3 centre(cell_ * (static_cast<double>(decode(k)) + 0.5),
+                        cell_ * (static_cast<double>(decode(k >> 21)) + 0.5),
                         cell_ * (static_cast<double>(decode(k >> 42)) + 0.5));
       f(centre, half_diagonal, std::span<const int>(indices));
     }

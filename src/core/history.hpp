@@ -21,7 +21,7 @@ class History {
 
   std::span<const Vec3> points() const { return points_; }  // the visible e_0 ... e_{t-delay}
   int size() const { return static_cast<int>(points_.size()); }
-  const Vec3& sum() const { return sum_; }                   // sum of the visible points
+  const Vec3& sum() const { return sum_; }  // sum of the visible points
   const HashGrid& grid() const { return grid_; }
   int delay() const { return delay_; }
 

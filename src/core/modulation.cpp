@@ -13,16 +13,22 @@ double kernel(const Modulation& mod, double d2) {
 }  // namespace
 
 void modulation_keys(KeyVisitor& v, Modulation& m) {
-  v.number(m.alpha_H, {"modulation.alpha_H", "1", "strength alpha_H of the operator's part, g_H = alpha_H (h_t - phi_t) (eq. 4)"},
+  v.number(m.alpha_H,
+           {"modulation.alpha_H", "1", "strength alpha_H of the operator's part, g_H = alpha_H (h_t - phi_t) (eq. 4)"},
            kPositive);
   v.number(m.alpha_A, {"modulation.alpha_A", "1", "strength alpha_A of the autonomous part g_A (eq. 5)"}, kPositive);
-  v.choice(m.beta, {"modulation.beta", "", "beta_tau: the same for every point (the paper) or a Gaussian kernel of the distance"},
-           {{"constant", Modulation::Beta::Constant}, {"kernel", Modulation::Beta::Kernel}});
+  v.choice(
+      m.beta,
+      {"modulation.beta", "", "beta_tau: the same for every point (the paper) or a Gaussian kernel of the distance"},
+      {{"constant", Modulation::Beta::Constant}, {"kernel", Modulation::Beta::Kernel}});
   v.number(m.beta_0, {"modulation.beta_0", "1", "beta_0: > 0 attracts phi_t to e_tau, < 0 repels"}, kAnyNumber);
   v.number(m.sigma, {"modulation.sigma", "m", "kernel width sigma"}, kPositive);
-  v.number(m.cutoff, {"modulation.cutoff", "m", "kernel support: points farther than this have beta_tau = 0"}, kPositive);
-  v.choice(m.eval, {"modulation.eval", "", "g_A by the paper's sum over every point, or running sums / hash grid (same result)"},
-           {{"direct", Modulation::Eval::Direct}, {"fast", Modulation::Eval::Fast}});
+  v.number(m.cutoff, {"modulation.cutoff", "m", "kernel support: points farther than this have beta_tau = 0"},
+           kPositive);
+  v.choice(
+      m.eval,
+      {"modulation.eval", "", "g_A by the paper's sum over every point, or running sums / hash grid (same result)"},
+      {{"direct", Modulation::Eval::Direct}, {"fast", Modulation::Eval::Fast}});
 }
 
 Vec3 g_A(const Modulation& mod, const History& e, const Vec3& phi) {

@@ -78,9 +78,9 @@ class Problem {
   ArmKin kin_fd_;  // kinematics at the differenced states, so kin_ keeps the iterate's
   EffFrame frame_fd_;
   int m_ = 0;
-  VecX phi_, g_;      // scratch residuals, constraint values (capacity >= m_)
-  TermJac J_, g_jac_; // scratch Jacobian, constraint Jacobian
-  VecX phi_fd_;       // scratch for the differenced curvature (capacity >= every term's rows)
+  VecX phi_, g_;       // scratch residuals, constraint values (capacity >= m_)
+  TermJac J_, g_jac_;  // scratch Jacobian, constraint Jacobian
+  VecX phi_fd_;        // scratch for the differenced curvature (capacity >= every term's rows)
   TermJac J_fd_;
   // d/dx (J^T w) of t by central differences of its analytic Jacobian, symmetrised, into H.
   void add_differenced_curvature(const Term& t, Eigen::Ref<const VecX> w, Mat7& H);

@@ -83,8 +83,8 @@ Mat3 cylinder_local_hessian(const Vec3& q, double radius, double half_h) {
 
 Mat3 shape_distance_hessian(const Shape& s, const Vec3& p) {
   const Vec3 q = s.R.transpose() * (p - s.c);
-  const Mat3 H = s.kind == Shape::Kind::Box ? box_local_hessian(q, s.half)
-                                            : cylinder_local_hessian(q, s.half.x(), s.half.z());
+  const Mat3 H =
+      s.kind == Shape::Kind::Box ? box_local_hessian(q, s.half) : cylinder_local_hessian(q, s.half.x(), s.half.z());
   return s.R * H * s.R.transpose();
 }
 

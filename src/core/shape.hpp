@@ -10,9 +10,9 @@ namespace sa {
 struct Shape {
   enum class Kind { Box, Cylinder };
   Kind kind = Kind::Box;
-  Vec3 c = Vec3::Zero();      // centre (world)
-  Mat3 R = Mat3::Identity();  // orientation (world); a cylinder's axis is its local z
-  Vec3 half = Vec3::Zero();   // box: half extents; cylinder: (radius, radius, half height)
+  Vec3 c = Vec3::Zero();                        // centre (world)
+  Mat3 R = Mat3::Identity();                    // orientation (world); a cylinder's axis is its local z
+  Vec3 half = Vec3::Zero();                     // box: half extents; cylinder: (radius, radius, half height)
   double bound() const { return half.norm(); }  // radius of a sphere around it, m
 };
 

@@ -11,11 +11,11 @@
 namespace sa {
 
 struct SolveStats {
-  bool ok = false;        // converged; otherwise the controller must not use x
-  std::string status;     // backend's word for the outcome, e.g. "success", "max_iter", "time_limit"
+  bool ok = false;     // converged; otherwise the controller must not use x
+  std::string status;  // backend's word for the outcome, e.g. "success", "max_iter", "time_limit"
   int iterations = 0;
-  double cost = 0;        // at the returned x
-  double violation = 0;   // max constraint/bound violation at the returned x
+  double cost = 0;       // at the returned x
+  double violation = 0;  // max constraint/bound violation at the returned x
 };
 
 // NLopt's stopping rules for SLSQP (see solver_slsqp.cpp for the choice).
@@ -33,7 +33,7 @@ struct SolverParams {
   // Ipopt's Hessian (docs/ipopt-hessian.md): gauss_newton_costs (sigma times the costs' Gauss-Newton
   // Hessian, the multipliers unused), lagrangian_gn (+ the rows' Gauss-Newton part), exact (the
   // Lagrangian's Hessian), limited_memory (Ipopt's quasi-Newton, eval_h unused). SLSQP: unused.
-  std::string hessian = "exact";  // chosen by the measurements in docs/ipopt-hessian.md
+  std::string hessian = "exact";       // chosen by the measurements in docs/ipopt-hessian.md
   std::map<std::string, Value> ipopt;  // ipopt.<option> = value, any of Ipopt's registered options
   SlsqpParams slsqp;
 };

@@ -61,8 +61,8 @@ class Nlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Index n, bool, Number* xs, bool init_z, Number* zl, Number* zu, Index m,
-                          bool init_lambda, Number* lam) override {
+  bool get_starting_point(Index n, bool, Number* xs, bool init_z, Number* zl, Number* zu, Index m, bool init_lambda,
+                          Number* lam) override {
     for (Index i = 0; i < n; ++i) xs[i] = std::clamp(x0[i], p->lo()[i], p->hi()[i]);
     if (init_z)
       for (Index i = 0; i < n; ++i) {
@@ -92,8 +92,7 @@ class Nlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_jac_g(Index, const Number* xs, bool, Index m, Index, Index* rows, Index* cols,
-                  Number* values) override {
+  bool eval_jac_g(Index, const Number* xs, bool, Index m, Index, Index* rows, Index* cols, Number* values) override {
     if (!values) {
       for (Index j = 0, k = 0; j < m; ++j)
         for (Index i = 0; i < kArmDof; ++i, ++k) {
@@ -107,8 +106,8 @@ class Nlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_h(Index, const Number* xs, bool, Number sigma, Index m, const Number* lam, bool, Index,
-              Index* rows, Index* cols, Number* values) override {
+  bool eval_h(Index, const Number* xs, bool, Number sigma, Index m, const Number* lam, bool, Index, Index* rows,
+              Index* cols, Number* values) override {
     Index k = 0;
     if (!values) {
       for (Index r = 0; r < kArmDof; ++r)
@@ -132,16 +131,15 @@ class Nlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
-                             Number, Number, Number, Index, const Ipopt::IpoptData*,
-                             Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number, Number, Number,
+                             Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     timed_out = deadline > 0 && thread_cpu_s() > deadline;
     return !timed_out;
   }
 
-  void finalize_solution(Ipopt::SolverReturn st, Index n, const Number* xs, const Number* zl,
-                         const Number* zu, Index m, const Number*, const Number* lam, Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn st, Index n, const Number* xs, const Number* zl, const Number* zu, Index m,
+                         const Number*, const Number* lam, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
     status = st;
     x = Eigen::Map<const Vec7>(xs);
     if (st == Ipopt::SUCCESS || st == Ipopt::STOP_AT_ACCEPTABLE_POINT) {
@@ -263,9 +261,8 @@ class Probe final : public Ipopt::TNLP {
     else v[0] = 2 * sigma;
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Index, const Number*, const Number*, const Number*, Index,
-                         const Number*, const Number*, Number, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {}
+  void finalize_solution(Ipopt::SolverReturn, Index, const Number*, const Number*, const Number*, Index, const Number*,
+                         const Number*, Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {}
 };
 
 // A solve with the given options, minus those that write files: a value Ipopt accepts but this
@@ -284,12 +281,13 @@ void probe(const SolverParams& p) {
   if (st > Ipopt::Invalid_Problem_Definition) return;
   std::string given;
   for (const auto& [k, v] : p.ipopt) given += (given.empty() ? "" : ", ") + ("ipopt." + k + " = " + value_text(v));
-  const char* word = st == Ipopt::Invalid_Option         ? "Invalid_Option"
+  const char* word = st == Ipopt::Invalid_Option            ? "Invalid_Option"
                      : st == Ipopt::Invalid_Number_Detected ? "Invalid_Number_Detected"
                      : st == Ipopt::Insufficient_Memory     ? "Insufficient_Memory"
                                                             : "an internal error";
   throw InputError("Ipopt cannot solve with the given options (" + (given.empty() ? "none" : given) +
-                   "): a probe problem ended with Ipopt's status " + word + " (" + std::to_string(static_cast<int>(st)) +
+                   "): a probe problem ended with Ipopt's status " + word + " (" +
+                   std::to_string(static_cast<int>(st)) +
                    "), e.g. a linear_solver this build of Ipopt does not have (Debian's has mumps)");
 }
 
@@ -310,7 +308,10 @@ class IpoptSolver final : public Solver {
 
   const char* name() const override { return "ipopt"; }
 
-  void reset() override { nlp_->have_duals = false; nlp_->lambda_n = 0; }
+  void reset() override {
+    nlp_->have_duals = false;
+    nlp_->lambda_n = 0;
+  }
 
   SolveStats solve(Problem& p, Vec7& x) override {
     p.prepare();
@@ -343,8 +344,8 @@ class IpoptSolver final : public Solver {
 
 namespace {
 
-const bool registered =
-    Registry<SolverDef>::add({"ipopt", [](const SolverParams& p) -> std::unique_ptr<Solver> { return std::make_unique<IpoptSolver>(p); }});
+const bool registered = Registry<SolverDef>::add(
+    {"ipopt", [](const SolverParams& p) -> std::unique_ptr<Solver> { return std::make_unique<IpoptSolver>(p); }});
 
 }  // namespace
 

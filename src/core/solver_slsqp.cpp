@@ -96,8 +96,8 @@ class SlsqpSolver final : public Solver {
     p.eval(x);
     s.cost = p.cost();
     s.violation = p.violation();
-    const bool converged = r == NLOPT_SUCCESS || r == NLOPT_FTOL_REACHED || r == NLOPT_XTOL_REACHED ||
-                           r == NLOPT_STOPVAL_REACHED;
+    const bool converged =
+        r == NLOPT_SUCCESS || r == NLOPT_FTOL_REACHED || r == NLOPT_XTOL_REACHED || r == NLOPT_STOPVAL_REACHED;
     const bool feasible = s.violation <= constraint_tol_;
     s.ok = converged && feasible && x.allFinite() && std::isfinite(s.cost);
     s.status = status_word(r, converged, feasible);
@@ -111,9 +111,9 @@ class SlsqpSolver final : public Solver {
     switch (r) {
       case NLOPT_MAXEVAL_REACHED: return "max_iter";
       case NLOPT_MAXTIME_REACHED: return "time_limit";
-      case NLOPT_ROUNDOFF_LIMITED: return "roundoff_limited";  // SLSQP's line search or LSQ failed
+      case NLOPT_ROUNDOFF_LIMITED: return "roundoff_limited";        // SLSQP's line search or LSQ failed
       case NLOPT_FAILURE: return feasible ? "error" : "infeasible";  // incl. incompatible constraints
-      case NLOPT_INVALID_ARGS: return "invalid_args";  // e.g. lo > hi
+      case NLOPT_INVALID_ARGS: return "invalid_args";                // e.g. lo > hi
       default: return "error";
     }
   }
@@ -123,9 +123,10 @@ class SlsqpSolver final : public Solver {
   void set_constraints(int m) {
     if (m == m_) return;
     nlopt_remove_inequality_constraints(opt_);
-    if (static_cast<int>(tol_.size()) < m) tol_.assign(std::max<size_t>(static_cast<size_t>(m), 2 * tol_.size()), constraint_tol_);
-    if (m > 0 && nlopt_add_inequality_mconstraint(opt_, static_cast<unsigned>(m), constraints, this,
-                                                  tol_.data()) != NLOPT_SUCCESS)
+    if (static_cast<int>(tol_.size()) < m)
+      tol_.assign(std::max<size_t>(static_cast<size_t>(m), 2 * tol_.size()), constraint_tol_);
+    if (m > 0 && nlopt_add_inequality_mconstraint(opt_, static_cast<unsigned>(m), constraints, this, tol_.data()) !=
+                     NLOPT_SUCCESS)
       throw std::runtime_error("nlopt_add_inequality_mconstraint failed");
     m_ = m;
   }
@@ -137,7 +138,9 @@ class SlsqpSolver final : public Solver {
       T_ = llt.matrixU().solve(Mat7::Identity());
       return;
     }
-    T_ = H.diagonal().unaryExpr([](double h) { return h > 0 && std::isfinite(h) ? 1 / std::sqrt(h) : 1.0; }).asDiagonal();
+    T_ = H.diagonal()
+             .unaryExpr([](double h) { return h > 0 && std::isfinite(h) ? 1 / std::sqrt(h) : 1.0; })
+             .asDiagonal();
   }
   Vec7 to_x(const double* y) const { return x0_ + T_ * Eigen::Map<const Vec7>(y); }
   Vec7 to_x(const Vec7& y) const { return to_x(y.data()); }
@@ -188,7 +191,7 @@ class SlsqpSolver final : public Solver {
   int m_ = 0;                // rows of the constraint currently added to opt_
   std::vector<double> tol_;  // per-row feasibility tolerances, capacity >= m_
   Problem* p_ = nullptr;
-  Vec7 x0_ = Vec7::Zero();  // the warm start, x at y = 0
+  Vec7 x0_ = Vec7::Zero();     // the warm start, x at y = 0
   Mat7 T_ = Mat7::Identity();  // x = x0 + T y
   double wall_start_ = 0;
   double cpu_start_ = 0;
@@ -199,8 +202,8 @@ class SlsqpSolver final : public Solver {
 
 namespace {
 
-const bool registered =
-    Registry<SolverDef>::add({"slsqp", [](const SolverParams& p) -> std::unique_ptr<Solver> { return std::make_unique<SlsqpSolver>(p); }});
+const bool registered = Registry<SolverDef>::add(
+    {"slsqp", [](const SolverParams& p) -> std::unique_ptr<Solver> { return std::make_unique<SlsqpSolver>(p); }});
 
 }  // namespace
 

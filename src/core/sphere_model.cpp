@@ -54,7 +54,8 @@ void cover_cells(const Vec3& h, double protrusion, bool cylinder, std::vector<Ve
 double sphere_cover(const mjModel* m, int g, double protrusion, std::vector<BodySphere>& out) {
   const double* sz = m->geom_size + 3 * g;
   const Vec3 pos = Eigen::Map<const Vec3>(m->geom_pos + 3 * g);
-  const Eigen::Quaterniond q(m->geom_quat[4 * g], m->geom_quat[4 * g + 1], m->geom_quat[4 * g + 2], m->geom_quat[4 * g + 3]);
+  const Eigen::Quaterniond q(m->geom_quat[4 * g], m->geom_quat[4 * g + 1], m->geom_quat[4 * g + 2],
+                             m->geom_quat[4 * g + 3]);
   const Mat3 R = q.normalized().toRotationMatrix();
   const int body = m->geom_bodyid[g];
   std::vector<Vec3> centres;
@@ -96,15 +97,15 @@ double sphere_cover(const mjModel* m, int g, double protrusion, std::vector<Body
   for (const Vec3& c : centres) {
     out.push_back({body, pos + R * c, r, g});
     Vec3 n;
-    if (m->geom_type[g] == mjGEOM_CAPSULE)
-      past = std::max(past, r - sz[0]);  // every centre is on the axis
-    else if (m->geom_type[g] != mjGEOM_SPHERE)
-      past = std::max(past, r + shape_distance(solid, c, n));
+    if (m->geom_type[g] == mjGEOM_CAPSULE) past = std::max(past, r - sz[0]);  // every centre is on the axis
+    else if (m->geom_type[g] != mjGEOM_SPHERE) past = std::max(past, r + shape_distance(solid, c, n));
   }
   return past;
 }
 
-Vec3 sphere_centre(const ArmKin& k, const BodySphere& s) { return arm_body_pos(k, s.body) + arm_body_rot(k, s.body) * s.local; }
+Vec3 sphere_centre(const ArmKin& k, const BodySphere& s) {
+  return arm_body_pos(k, s.body) + arm_body_rot(k, s.body) * s.local;
+}
 
 void sphere_jacobian(const Arm& arm, const ArmKin& k, const BodySphere& s, const Vec3& centre, Jac3& J) {
   arm_point_jacobian(arm, k, s.body, centre, J);

@@ -21,11 +21,11 @@ struct Cycle {
   Vec3 phi = Vec3::Zero();        // phi_t, perceived from the simulated state
   Mat3 R_phi = Mat3::Identity();  // the effector's orientation, perceived
   OperatorInput in;
-  Autonomy a;                     // the task's policy, as far as the arbiter asked for it
-  ArbiterOut out;                 // u_t (clipped to the episode's u_max), the assistance, the orientation goal
-  CycleReport report;             // the two phases' times and the solve
-  Command cmd;                    // what was sent
-  int rows = 0, active = 0;       // the arbiter's constraint rows, and those active at the solution
+  Autonomy a;                // the task's policy, as far as the arbiter asked for it
+  ArbiterOut out;            // u_t (clipped to the episode's u_max), the assistance, the orientation goal
+  CycleReport report;        // the two phases' times and the solve
+  Command cmd;               // what was sent
+  int rows = 0, active = 0;  // the arbiter's constraint rows, and those active at the solution
 };
 
 }  // namespace sa

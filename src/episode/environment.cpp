@@ -8,8 +8,7 @@
 
 namespace sa {
 
-Environment::Environment(const mjModel* m, const Arm& arm, double dt)
-    : m_(m), arm_(arm), d_(data_make(m)), dt_(dt) {
+Environment::Environment(const mjModel* m, const Arm& arm, double dt) : m_(m), arm_(arm), d_(data_make(m)), dt_(dt) {
   const double h = m->opt.timestep;
   const double n = std::round(dt / h);
   char what[256];
@@ -18,8 +17,7 @@ Environment::Environment(const mjModel* m, const Arm& arm, double dt)
     throw InputError(scene_name(m) + what);
   }
   if (n < 1 || std::abs(n * h - dt) > 1e-9 * dt) {
-    std::snprintf(what, sizeof(what),
-                  "key 'run.dt': %g s is not a whole multiple of the %g s timestep of ", dt, h);
+    std::snprintf(what, sizeof(what), "key 'run.dt': %g s is not a whole multiple of the %g s timestep of ", dt, h);
     throw InputError(std::string(what) + scene_name(m) + " (physics would run another period than the cycle's)");
   }
   substeps_ = static_cast<int>(n);
@@ -45,10 +43,8 @@ void Environment::step(const Cycle& c) {
     actuate_arm(arm_, d_.get(), c.x_t + qd * (i * h), qd);
     mj_step(m_, d_.get());
     after_substep();
-    if (std::string bad = scene_nonfinite(m_, d_.get()); !bad.empty())
-      unstable_ = "simulation unstable: " + bad;
-    else if (std::string w = scene_warning(d_.get()); !w.empty())
-      unstable_ = "simulation unstable: " + w;
+    if (std::string bad = scene_nonfinite(m_, d_.get()); !bad.empty()) unstable_ = "simulation unstable: " + bad;
+    else if (std::string w = scene_warning(d_.get()); !w.empty()) unstable_ = "simulation unstable: " + w;
   }
   if (!unstable_.empty()) {
     char at[96];

@@ -13,9 +13,10 @@ Episode::Episode(Environment& env, Operator& op, Arbiter& arb, Task& task, Solve
   // Hindsight optimisation assists towards each of a known set of discrete goals; a task without
   // them (spraying: its goal is the coverage of the whole wall) cannot give what it needs.
   if ((arb_.policy_need() & kPolicyGoals) && !(task_.policy_provides() & kPolicyGoals))
-    throw InputError(std::string("mode '") + arb_.name() +
-                     "': this task has no discrete candidate goals (hindsight optimisation sums each goal's policy "
-                     "weighted by its probability; spraying's goal is the coverage of the whole wall, not one of a set)");
+    throw InputError(
+        std::string("mode '") + arb_.name() +
+        "': this task has no discrete candidate goals (hindsight optimisation sums each goal's policy "
+        "weighted by its probability; spraying's goal is the coverage of the whole wall, not one of a set)");
   arb_.attach(task_.problem(), task_.history_constraint());
 }
 
@@ -90,8 +91,9 @@ EpisodeEnd Episode::run(const EpisodeLimits& lim, const std::function<void(const
       end.reason = "time_limit";
       break;
     }
-    if (op_.realtime()) std::this_thread::sleep_until(std::chrono::steady_clock::now() +
-                                                      std::chrono::duration<double>(wall0 + env_.data()->time - wall_s()));
+    if (op_.realtime())
+      std::this_thread::sleep_until(std::chrono::steady_clock::now() +
+                                    std::chrono::duration<double>(wall0 + env_.data()->time - wall_s()));
   }
   end.t = env_.data()->time;
   return end;

@@ -27,7 +27,8 @@ namespace sa {
 struct EpisodeLimits {
   double time_limit = std::numeric_limits<double>::infinity();  // s of simulated time
   double u_max = std::numeric_limits<double>::infinity();       // m per cycle
-  double grace = 0;  // s the episode runs on, holding still with the tool as it was, after the operator had nothing more
+  double grace =
+      0;  // s the episode runs on, holding still with the tool as it was, after the operator had nothing more
 };
 
 struct EpisodeEnd {

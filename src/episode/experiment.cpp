@@ -15,8 +15,12 @@ namespace sa {
 
 void record_identity(nlohmann::json& metrics, const Settings& s) {
   const BuildInfo& b = build_info();
-  nlohmann::json id = {{"version", b.version},   {"git_revision", b.git_revision}, {"build_type", b.build_type},
-                       {"compiler", b.compiler}, {"mujoco", b.mujoco},             {"ipopt", b.ipopt},
+  nlohmann::json id = {{"version", b.version},
+                       {"git_revision", b.git_revision},
+                       {"build_type", b.build_type},
+                       {"compiler", b.compiler},
+                       {"mujoco", b.mujoco},
+                       {"ipopt", b.ipopt},
                        {"nlopt", b.nlopt}};
   id["git_dirty"] = b.git_dirty ? nlohmann::json(*b.git_dirty) : nlohmann::json();  // null: unknown
   metrics["schema_version"] = kRecordSchemaVersion;
@@ -25,10 +29,12 @@ void record_identity(nlohmann::json& metrics, const Settings& s) {
 }
 
 void common_keys(KeyVisitor& v, CommonParams& p) {
-  v.choice(p.mode, {"mode", "", "the arbiter: how h_t, phi_t, e_{0:t} and the task's policy become u_t"}, arbiter_names());
+  v.choice(p.mode, {"mode", "", "the arbiter: how h_t, phi_t, e_{0:t} and the task's policy become u_t"},
+           arbiter_names());
   v.text(p.scene, {"scene", "", "a scene name (scenes/NAME.xml) or the path of an MJCF file"});
   v.number(p.dt, {"run.dt", "s", "control period; a whole multiple of the scene's timestep"}, Range{1e-3, 1});
-  v.integer(p.trials, {"run.trials", "1", "trials in the run (what a trial is, and its seed, is the experiment's: docs/)"},
+  v.integer(p.trials,
+            {"run.trials", "1", "trials in the run (what a trial is, and its seed, is the experiment's: docs/)"},
             Range{1, 100000});
   solver_keys(v, p.solver);
   v.flag(p.render.enabled, {"render.enabled", "", "render the scene at the end into scene.png"});
@@ -66,8 +72,7 @@ EpisodeVideo::EpisodeVideo(const std::string& out_dir, const std::string& path, 
   if (p.width % 2 || p.height % 2)
     throw InputError("--video: render.width x render.height = " + std::to_string(p.width) + "x" +
                      std::to_string(p.height) + ": a video needs an even width and height");
-  if (const std::string in = video_inside(out_dir, path); in.empty())
-    output_file_check(path, kMp4Format, "--video");
+  if (const std::string in = video_inside(out_dir, path); in.empty()) output_file_check(path, kMp4Format, "--video");
   else if (std::filesystem::path(in).extension() != kMp4Format.ext)
     throw InputError("--video '" + path + "': expected a file name ending in .mp4 (sabench writes an MP4 video there)");
   ffmpeg_check("--video '" + path + "'");

@@ -125,7 +125,7 @@ class ExperimentJob {
 struct ExperimentFlag {
   const char* flag;  // "--log"
   const char* help;
-  const char* key;   // "operator.log"
+  const char* key;                     // "operator.log"
   std::vector<std::string> also = {};  // e.g. operator.source="replay"
   bool existing_file = false;          // VALUE must be an existing regular file
   const char* excludes = nullptr;      // a flag of this experiment it cannot go with

@@ -5,7 +5,8 @@ namespace sa {
 void posture_keys(KeyVisitor& v, PostureParams& p) {
   v.number(p.rho_nominal, {"task.rho.nominal", "1", "weight of Nominal (eq. 12), 0 = off"}, kNonNegative);
   v.number(p.rho_smooth, {"task.rho.smooth", "1", "weight of MotionSmooth (eq. 13), 0 = off"}, kNonNegative);
-  v.numbers(p.omega, {"task.omega", "1", "MotionSmooth's weights omega_1..3 of velocity, acceleration, jerk (per cycle)"},
+  v.numbers(p.omega,
+            {"task.omega", "1", "MotionSmooth's weights omega_1..3 of velocity, acceleration, jerk (per cycle)"},
             kNonNegative, 3);
   v.numbers(p.nominal, {"task.nominal", "rad", "nominal posture x_n of Nominal"}, kAnyNumber, kArmDof,
             "the scene's home keyframe");

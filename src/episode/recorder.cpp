@@ -11,10 +11,10 @@ namespace sa {
 
 namespace {
 
-const char* const kCommon[] = {"k", "t_s", "tool", "h_x_m", "h_y_m", "h_z_m", "phi_x_m", "phi_y_m", "phi_z_m",
-                               "u_x_m", "u_y_m", "u_z_m", "gA_x_m", "gA_y_m", "gA_z_m", "alpha", "goal",
-                               "confidence", "n_points", "rows", "active", "iterations", "status", "command",
-                               "cost", "violation", "tracking_error_rad"};
+const char* const kCommon[] = {
+    "k",        "t_s",   "tool",   "h_x_m",      "h_y_m",  "h_z_m",   "phi_x_m", "phi_y_m",   "phi_z_m",
+    "u_x_m",    "u_y_m", "u_z_m",  "gA_x_m",     "gA_y_m", "gA_z_m",  "alpha",   "goal",      "confidence",
+    "n_points", "rows",  "active", "iterations", "status", "command", "cost",    "violation", "tracking_error_rad"};
 const char* const kTiming[] = {"setup_wall_s", "solve_wall_s", "setup_cpu_s", "solve_cpu_s"};
 
 void put(std::string& out, double v) {
@@ -111,8 +111,11 @@ std::string Recorder::csv(bool timing) const {
 namespace {
 
 nlohmann::json spread(const std::vector<double>& v) {
-  return {{"median", stats_median(v)}, {"mad", stats_mad(v)}, {"p99", stats_quantile(v, 0.99)},
-          {"mean", stats_mean(v)}, {"max", stats_max(v)}};
+  return {{"median", stats_median(v)},
+          {"mad", stats_mad(v)},
+          {"p99", stats_quantile(v, 0.99)},
+          {"mean", stats_mean(v)},
+          {"max", stats_max(v)}};
 }
 
 }  // namespace

@@ -55,9 +55,9 @@ class Recorder {
 // times (wall and thread CPU: median, MAD, 99th percentile, mean) with the cycles whose setup and
 // solve took more CPU than the period dt (a real-time miss).
 nlohmann::json solver_summary(std::span<const CycleRow> rows, double dt);
-// Activity of each mechanism over rows (docs/spraying.md "Outputs and metrics": the metric table): constraint rows active at
-// the solution, g_A non-zero and its size, alpha (where it changed the position command), and how far phi_t left the operator's input:
-// path_offset |phi_t - h_t| (tracking lag included) and path_deflection below.
+// Activity of each mechanism over rows (docs/spraying.md "Outputs and metrics": the metric table): constraint rows
+// active at the solution, g_A non-zero and its size, alpha (where it changed the position command), and how far phi_t
+// left the operator's input: path_offset |phi_t - h_t| (tracking lag included) and path_deflection below.
 nlohmann::json activity_summary(std::span<const CycleRow> rows);
 
 // The deflection of phi_t (row i) from the operator's path: its distance to the polyline through

@@ -108,7 +108,8 @@ AssistanceProbe assistance_probe(const GraspSetup& g, const Settings& s) {
   // Margin: the tallest obstacle, approached from the side that faces the robot's base.
   int obst = -1;  // shapes 1 .. obstacles: the obstacles (ClearanceModel's order)
   for (int j = 1; j <= static_cast<int>(sc.obstacle_geoms.size()); ++j)
-    if (obst < 0 || top_of(placed.shapes()[static_cast<std::size_t>(j)]) > top_of(placed.shapes()[static_cast<std::size_t>(obst)]))
+    if (obst < 0 ||
+        top_of(placed.shapes()[static_cast<std::size_t>(j)]) > top_of(placed.shapes()[static_cast<std::size_t>(obst)]))
       obst = j;
   if (obst >= 0) {
     const Shape& o = placed.shapes()[static_cast<std::size_t>(obst)];

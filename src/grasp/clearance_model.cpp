@@ -17,7 +17,8 @@ namespace {
 // The geom's axis-aligned box in its body's frame, as (lo, hi).
 std::pair<Vec3, Vec3> body_aabb(const mjModel* m, int g) {
   const Vec3 pos = Eigen::Map<const Vec3>(m->geom_pos + 3 * g);
-  const Eigen::Quaterniond q(m->geom_quat[4 * g], m->geom_quat[4 * g + 1], m->geom_quat[4 * g + 2], m->geom_quat[4 * g + 3]);
+  const Eigen::Quaterniond q(m->geom_quat[4 * g], m->geom_quat[4 * g + 1], m->geom_quat[4 * g + 2],
+                             m->geom_quat[4 * g + 3]);
   const Mat3 R = q.normalized().toRotationMatrix();
   const double* sz = m->geom_size + 3 * g;
   Vec3 h;
@@ -43,7 +44,8 @@ Shape shape_of(const mjModel* m, const mjData* d, int g) {
 
 }  // namespace
 
-ClearanceModel::ClearanceModel(const GraspScene& s, const Arm& arm, const ClearanceOptions& o) : s_(s), arm_(arm), o_(o) {
+ClearanceModel::ClearanceModel(const GraspScene& s, const Arm& arm, const ClearanceOptions& o)
+    : s_(s), arm_(arm), o_(o) {
   const mjModel* m = s.m;
   // The robot's geoms, without those another geom of the same body holds (up to o.contained).
   std::vector<int> robot;
@@ -56,12 +58,15 @@ ClearanceModel::ClearanceModel(const GraspScene& s, const Arm& arm, const Cleara
       if (h == g || m->geom_bodyid[h] != m->geom_bodyid[g]) continue;
       const auto [lo2, hi2] = body_aabb(m, h);
       // Held by h, and not the other way round (two equal boxes: keep the first).
-      const bool in = ((lo2.array() - o.contained) <= lo.array()).all() && (hi.array() <= (hi2.array() + o.contained)).all();
-      const bool back = ((lo.array() - o.contained) <= lo2.array()).all() && (hi2.array() <= (hi.array() + o.contained)).all();
+      const bool in =
+          ((lo2.array() - o.contained) <= lo.array()).all() && (hi.array() <= (hi2.array() + o.contained)).all();
+      const bool back =
+          ((lo.array() - o.contained) <= lo2.array()).all() && (hi2.array() <= (hi.array() + o.contained)).all();
       if (in && (!back || h < g)) held = true;
     }
     // The arm links are farther from everything than the gripper: a coarser cover.
-    if (!held) protrusion_ = std::max(protrusion_, sphere_cover(m, g, s.robot_geom[g] == 2 ? o.cover : 2 * o.cover, cover_));
+    if (!held)
+      protrusion_ = std::max(protrusion_, sphere_cover(m, g, s.robot_geom[g] == 2 ? o.cover : 2 * o.cover, cover_));
   }
   spheres_ = cover_;
   // One row, and one broad-phase group, per body the spheres hang from (the gripper base for the fingers).
@@ -93,9 +98,7 @@ ClearanceModel::ClearanceModel(const GraspScene& s, const Arm& arm, const Cleara
   shapes_.resize(geom_.size());
 }
 
-int ClearanceModel::static_shapes() const {
-  return static_cast<int>(std::count(object_.begin(), object_.end(), -1));
-}
+int ClearanceModel::static_shapes() const { return static_cast<int>(std::count(object_.begin(), object_.end(), -1)); }
 
 void ClearanceModel::update(const mjData* d) {
   const mjModel* m = s_.m;
@@ -169,8 +172,8 @@ void ClearanceModel::read(const mjData* d, int target, double far, ClearanceRead
   }
 }
 
-void ClearanceModel::select(const ArmKin& k, const Vec7& dq, double move_cap, int target, const Vec3& target_pos, double reach,
-                            ClearanceSet& out) const {
+void ClearanceModel::select(const ArmKin& k, const Vec7& dq, double move_cap, int target, const Vec3& target_pos,
+                            double reach, ClearanceSet& out) const {
   out.spheres = spheres_;
   out.shapes = shapes_;
   out.pairs.clear();

@@ -27,7 +27,8 @@ enum ContactClass { kObstacle = 0, kBin, kObject, kTable, kClasses };
 const char* contact_class_name(int c);  // "obstacles", "bin", "objects", "table"
 
 struct ClearanceOptions {
-  double cover = 0.012;        // clearance.cover, m: the gripper's sphere cover reaches at most about this past a geom (the arm links': twice)
+  double cover = 0.012;  // clearance.cover, m: the gripper's sphere cover reaches at most about this past a geom (the
+                         // arm links': twice)
   double contained = 0.01;     // m: a geom within another of its body up to this is left to that one
   double patch_radius = 0.07;  // the map's: the target's support is left out for the gripper this close to it
 };
@@ -64,8 +65,8 @@ class ClearanceModel {
   const std::vector<Shape>& shapes() const { return shapes_; }
   int shape_class(int i) const { return class_[static_cast<std::size_t>(i)]; }
   int shape_object(int i) const { return object_[static_cast<std::size_t>(i)]; }  // -1 static
-  double protrusion() const { return protrusion_; }  // the cover's largest, m
-  int static_shapes() const;  // shapes that are not objects
+  double protrusion() const { return protrusion_; }                               // the cover's largest, m
+  int static_shapes() const;                                                      // shapes that are not objects
 
  private:
   // Whether the pair is left out; over: the tcp is over the target (its support is left out).
@@ -80,7 +81,7 @@ class ClearanceModel {
   std::vector<char> gripper_;        // per sphere: part of the gripper
   std::vector<int> row_;             // per sphere: its body's row
   int rows_ = 0;
-  std::vector<int> geom_;            // per shape: the geom
+  std::vector<int> geom_;  // per shape: the geom
   std::vector<Shape> shapes_;
   std::vector<int> class_, object_;
   double protrusion_ = 0;

@@ -14,10 +14,13 @@ constexpr int kMaxRounds = 4;
 }  // namespace
 
 void damper_keys(KeyVisitor& v, DamperParams& p) {
-  v.number(p.d_s, {"task.clearance.d_safe", "m", "the whole arm's clearance never given up (Kanehiro's velocity damper, d_s)"},
+  v.number(p.d_s,
+           {"task.clearance.d_safe", "m", "the whole arm's clearance never given up (Kanehiro's velocity damper, d_s)"},
            Range{0.0, 0.2});
-  v.number(p.d_i, {"task.clearance.d_influence", "m", "the clearance where the velocity damper begins, d_i"}, Range{0.005, 0.5});
-  v.number(p.xi, {"task.clearance.xi", "m/s", "the approach speed the damper allows at d_influence, falling to 0 at d_safe"},
+  v.number(p.d_i, {"task.clearance.d_influence", "m", "the clearance where the velocity damper begins, d_i"},
+           Range{0.005, 0.5});
+  v.number(p.xi,
+           {"task.clearance.xi", "m/s", "the approach speed the damper allows at d_influence, falling to 0 at d_safe"},
            kPositive);
 }
 

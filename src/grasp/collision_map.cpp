@@ -53,7 +53,8 @@ std::vector<Vec3> sample_geom(const mjModel* m, int g, double spacing, bool top_
         }
       }
   } else {
-    throw InputError(std::string("collision map: geom '") + (mj_id2name(m, mjOBJ_GEOM, g) ? mj_id2name(m, mjOBJ_GEOM, g) : "?") +
+    throw InputError(std::string("collision map: geom '") +
+                     (mj_id2name(m, mjOBJ_GEOM, g) ? mj_id2name(m, mjOBJ_GEOM, g) : "?") +
                      "' is neither a box nor a cylinder");
   }
   return pts;

@@ -22,10 +22,10 @@
 namespace sa {
 
 struct CollisionMapOptions {
-  double spacing = 0.015;     // m between samples on a face
-  bool bin = true;            // map the bin's walls and floor too
-  double patch_radius = 0.07; // m: points below the excluded object this close to it in x-y are left out
-  double moved = 0.002;       // m an object must move before the map is rebuilt
+  double spacing = 0.015;      // m between samples on a face
+  bool bin = true;             // map the bin's walls and floor too
+  double patch_radius = 0.07;  // m: points below the excluded object this close to it in x-y are left out
+  double moved = 0.002;        // m an object must move before the map is rebuilt
 };
 
 class CollisionMap {
@@ -56,12 +56,12 @@ class CollisionMap {
 
   const GraspScene& s_;
   CollisionMapOptions o_;
-  std::vector<Vec3> local_;   // in the geom frame
-  std::vector<int> geom_;     // geom per point
-  std::vector<int> owner_;    // object index or -1
-  std::vector<Vec3> world_;   // placed by update()
-  std::vector<Vec3> obj_pos_;       // current object positions
-  std::vector<Vec3> built_obj_pos_; // object positions when h was last filled
+  std::vector<Vec3> local_;          // in the geom frame
+  std::vector<int> geom_;            // geom per point
+  std::vector<int> owner_;           // object index or -1
+  std::vector<Vec3> world_;          // placed by update()
+  std::vector<Vec3> obj_pos_;        // current object positions
+  std::vector<Vec3> built_obj_pos_;  // object positions when h was last filled
   int built_excluded_ = -2;
   Vec3 built_patch_ = Vec3::Zero();
 };

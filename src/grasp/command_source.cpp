@@ -28,8 +28,8 @@ Vec3 Gamepad::velocity(const Vec3& stick) const {
   return v;
 }
 
-SimulatedOperator::SimulatedOperator(const OperatorParams& p, const GraspScene& s, std::vector<int> order,
-                                     double dt, std::uint64_t seed, const OperatorSetting& setting)
+SimulatedOperator::SimulatedOperator(const OperatorParams& p, const GraspScene& s, std::vector<int> order, double dt,
+                                     std::uint64_t seed, const OperatorSetting& setting)
     : model_(p, s, std::move(order), dt, seed, setting.assist, setting.view_axis, setting.static_shapes, setting.route,
              setting.told_assists) {
   pad_.v_max = p.v_max;
@@ -92,10 +92,12 @@ CommandLog command_log_read(const std::string& path) {
       const std::string t = trim(tag);
       if (line.rfind(t, 0) != 0) continue;
       const std::string text = line.substr(t.size());
-      if (json_depth(text) > 32) fail("'" + t + "': the JSON nests deeper than 32 levels (a recorded config has a few)");
+      if (json_depth(text) > 32)
+        fail("'" + t + "': the JSON nests deeper than 32 levels (a recorded config has a few)");
       *into = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
       if (!into->is_object())
-        fail("'" + t + "' is not followed by a JSON object on its line (what sabench records there); remove the "
+        fail("'" + t +
+             "' is not followed by a JSON object on its line (what sabench records there); remove the "
              "line to replay the log without the config it names");
     }
     if (line.rfind("# sabench command log", 0) == 0 && log.about.empty()) log.about = line.substr(2);
@@ -111,7 +113,8 @@ CommandLog command_log_read(const std::string& path) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(trim(cell));
-    if (f.size() != 5) fail("row '" + line + "': expected 5 comma-separated values t,vx,vy,vz,grip, got " + std::to_string(f.size()));
+    if (f.size() != 5)
+      fail("row '" + line + "': expected 5 comma-separated values t,vx,vy,vz,grip, got " + std::to_string(f.size()));
     double val[4];
     static const char* const names[4] = {"t", "vx", "vy", "vz"};
     for (int i = 0; i < 4; ++i) {
@@ -130,11 +133,16 @@ CommandLog command_log_read(const std::string& path) {
     LogRow r{val[0], Vec3(val[1], val[2], val[3]), f[4] == "1"};
     if (r.t < 0) fail("t " + f[0] + ": expected a time >= 0 s");
     if (!rows.empty() && r.t < rows.back().t)
-      fail("t " + f[0] + " goes backwards (previous row " + std::to_string(rows.back().t) + " s): expected non-decreasing times");
+      fail("t " + f[0] + " goes backwards (previous row " + std::to_string(rows.back().t) +
+           " s): expected non-decreasing times");
     rows.push_back(r);
   }
-  if (!header) throw InputError("command log " + path + ":" + std::to_string(no) + ": empty file: expected the header 't,vx,vy,vz,grip' and rows");
-  if (rows.empty()) throw InputError("command log " + path + ":" + std::to_string(no) + ": no rows after the header: expected at least one t,vx,vy,vz,grip row");
+  if (!header)
+    throw InputError("command log " + path + ":" + std::to_string(no) +
+                     ": empty file: expected the header 't,vx,vy,vz,grip' and rows");
+  if (rows.empty())
+    throw InputError("command log " + path + ":" + std::to_string(no) +
+                     ": no rows after the header: expected at least one t,vx,vy,vz,grip row");
   return log;
 }
 
@@ -148,7 +156,8 @@ std::string command_log_format(const std::vector<LogRow>& rows, const CommandLog
   if (log.given.is_object()) os << kLogGiven << log.given.dump() << '\n';
   if (log.config.is_object()) os << kLogConfig << log.config.dump() << '\n';
   os << "t,vx,vy,vz,grip\n";
-  for (const LogRow& r : rows) os << r.t << ',' << r.v.x() << ',' << r.v.y() << ',' << r.v.z() << ',' << (r.grip ? 1 : 0) << '\n';
+  for (const LogRow& r : rows)
+    os << r.t << ',' << r.v.x() << ',' << r.v.y() << ',' << r.v.z() << ',' << (r.grip ? 1 : 0) << '\n';
   return os.str();
 }
 
@@ -182,8 +191,7 @@ JoystickSource::JoystickSource(const JoystickOptions& o) : o_(o) {
   } else {
     std::uint32_t version = 0;
     std::uint8_t axes = 0, buttons = 0;
-    if (!S_ISCHR(st.st_mode))
-      refused = "not a device";
+    if (!S_ISCHR(st.st_mode)) refused = "not a device";
     else if (::ioctl(fd_, JSIOCGVERSION, &version) != 0)
       refused = std::string("a character device that does not answer the joystick API (JSIOCGVERSION: ") +
                 std::strerror(errno) + ")";
@@ -195,17 +203,21 @@ JoystickSource::JoystickSource(const JoystickOptions& o) : o_(o) {
   if (!refused.empty()) {
     ::close(fd_);
     fd_ = -1;
-    throw InputError(what + ": not a joystick: " + refused + " (expected a Linux joystick device such as /dev/input/js0)");
+    throw InputError(what + ": not a joystick: " + refused +
+                     " (expected a Linux joystick device such as /dev/input/js0)");
   }
   // Axes beyond what the device has (or this source holds) would read 0 for ever; buttons beyond it never come.
   const int max_axes = std::min(n_axes_, static_cast<int>(axis_.size()));
   std::string bad;
   for (int i = 0; i < 3; ++i)
     if (o.axes[i] < 0 || o.axes[i] >= max_axes)
-      bad = "grasp.joystick.axes names axis " + std::to_string(o.axes[i]) + ", it has axes 0 to " + std::to_string(max_axes - 1);
-  for (const auto& [key, b] : {std::pair{"grasp.joystick.grip_button", o.grip_button}, std::pair{"grasp.joystick.end_button", o.end_button}})
+      bad = "grasp.joystick.axes names axis " + std::to_string(o.axes[i]) + ", it has axes 0 to " +
+            std::to_string(max_axes - 1);
+  for (const auto& [key, b] :
+       {std::pair{"grasp.joystick.grip_button", o.grip_button}, std::pair{"grasp.joystick.end_button", o.end_button}})
     if (b < 0 || b >= n_buttons_)
-      bad = std::string(key) + " is button " + std::to_string(b) + ", it has buttons 0 to " + std::to_string(n_buttons_ - 1);
+      bad = std::string(key) + " is button " + std::to_string(b) + ", it has buttons 0 to " +
+            std::to_string(n_buttons_ - 1);
   if (max_axes == 0) bad = "it reports no axes";
   if (!bad.empty()) {
     ::close(fd_);

@@ -60,14 +60,14 @@ struct OperatorSetting {
   AssistanceMeasure assist;
   Vec3 view_axis = Vec3(-1, 0, 0);
   int static_shapes = 0;
-  OperatorRoute route;        // the solids it carries the tool over, its gripper's size
-  bool told_assists = true;   // operator.told: what it is told of the robot
+  OperatorRoute route;       // the solids it carries the tool over, its gripper's size
+  bool told_assists = true;  // operator.told: what it is told of the robot
 };
 
 class SimulatedOperator final : public CommandSource {
  public:
-  SimulatedOperator(const OperatorParams& p, const GraspScene& s, std::vector<int> order, double dt,
-                    std::uint64_t seed, const OperatorSetting& setting);
+  SimulatedOperator(const OperatorParams& p, const GraspScene& s, std::vector<int> order, double dt, std::uint64_t seed,
+                    const OperatorSetting& setting);
   const char* name() const override { return "simulated"; }
   bool next(const OperatorView& view, GripCommand& c) override;
   int target() const override { return model_.target(); }

@@ -21,8 +21,8 @@ namespace sa {
 struct CostToGoParams {
   double trans_linear = 2.25, trans_switch = 0.07, trans_constant = 0.2;  // translation, m
   double rot_linear = 0.20, rot_switch = 0.098174770424681, rot_constant = 0.01, rot_multiplier = 0.07;  // pi/32 rad
-  double robot_trans = 40, robot_rot = 0.05;  // the robot's cost multipliers
-  double apply_time = 0.1;                    // s, T: how long an action is applied
+  double robot_trans = 40, robot_rot = 0.05;               // the robot's cost multipliers
+  double apply_time = 0.1;                                 // s, T: how long an action is applied
   double trans_near = 0.02, rot_near = 0.261799387799490;  // m, pi/12 rad: the policy scaled down within
 };
 void cost_to_go_keys(KeyVisitor& v, CostToGoParams& p);

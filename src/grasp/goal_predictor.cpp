@@ -6,13 +6,19 @@
 namespace sa {
 
 void predictor_keys(KeyVisitor& v, PredictorParams& p) {
-  v.choice(p.rule, {"task.predictor", "", "the goal prediction the policies use (blending, hindsight): maxent (Javdani et al.'s MaxEnt IOC update) or closest (the paper's rule)"},
+  v.choice(p.rule,
+           {"task.predictor", "",
+            "the goal prediction the policies use (blending, hindsight): maxent (Javdani et al.'s MaxEnt IOC update) "
+            "or closest (the paper's rule)"},
            {"maxent", "closest"});
-  v.number(p.cap, {"task.predictor_cap", "1", "maxent: the largest probability of any goal (0.99: Javdani et al., ada_assistance_policy GoalPredictor)"},
+  v.number(p.cap,
+           {"task.predictor_cap", "1",
+            "maxent: the largest probability of any goal (0.99: Javdani et al., ada_assistance_policy GoalPredictor)"},
            Range{0.5, 1.0});
 }
 
-GoalPredictor::GoalPredictor(const std::string& rule, double cap) : maxent_(rule == "maxent"), log_cap_(std::log(cap)) {}
+GoalPredictor::GoalPredictor(const std::string& rule, double cap)
+    : maxent_(rule == "maxent"), log_cap_(std::log(cap)) {}
 
 void GoalPredictor::reset() {
   logp_.clear();
@@ -63,7 +69,8 @@ int GoalPredictor::update(const OperatorView& v, int held, const Vec3& phi, cons
   // MaxEnt IOC: uniform at a (re)start, then the evidence of the operator's action.
   for (std::size_t k = 0; k < n; ++k) {
     if (v.placed[k]) logp_[k] = -INFINITY;
-    else logp_[k] = (restart_ || !std::isfinite(logp_[k]) ? -std::log(static_cast<double>(m)) : logp_[k]) - advantage[k];
+    else
+      logp_[k] = (restart_ || !std::isfinite(logp_[k]) ? -std::log(static_cast<double>(m)) : logp_[k]) - advantage[k];
   }
   restart_ = false;
   double top = -INFINITY;

@@ -10,17 +10,24 @@ void grasp_env_keys(KeyVisitor& v, GraspEnvParams& p) {
   v.texts(p.order, {"task.order", "", "the colours to clear, in order (known to the operator only)"});
   v.integer(p.objects, {"task.objects", "1", "how many objects of that order to clear"}, Range{1, 29});
   v.number(p.v_rest, {"task.v_rest", "m/s", "an object inside the bin slower than this is placed"}, kPositive);
-  v.number(p.grasp_radius, {"contacts.grasp_radius", "m", "gripper contacts with an object this close to the tcp are the grasp, not collisions"},
+  v.number(p.grasp_radius,
+           {"contacts.grasp_radius", "m",
+            "gripper contacts with an object this close to the tcp are the grasp, not collisions"},
            kPositive);
   v.number(p.clearance_far, {"contacts.clearance_far", "m", "clearances beyond this are reported as this"}, kPositive);
   v.number(p.map.spacing, {"map.spacing", "m", "spacing of the collision map's surface samples"}, Range{0.003, 0.2});
   v.flag(p.map.bin, {"map.bin", "", "map the bin's walls and floor too"});
-  v.number(p.map.patch_radius, {"map.patch_radius", "m", "the support column left out under the predicted object has this radius"},
+  v.number(p.map.patch_radius,
+           {"map.patch_radius", "m", "the support column left out under the predicted object has this radius"},
            kNonNegative);
   v.number(p.map.moved, {"map.moved", "m", "an object must move this far before e_{0:t} is rebuilt"}, kPositive);
-  v.number(p.stop_duration, {"task.protective_stop.duration", "s", "after a collision the robot holds the operator's command this long (a protective stop; assumed, swept), 0 = no stop"},
+  v.number(p.stop_duration,
+           {"task.protective_stop.duration", "s",
+            "after a collision the robot holds the operator's command this long (a protective stop; assumed, swept), 0 "
+            "= no stop"},
            Range{0, 10});
-  v.number(p.clearance.cover, {"clearance.cover", "m", "the arm's sphere cover reaches at most about this past each geom"},
+  v.number(p.clearance.cover,
+           {"clearance.cover", "m", "the arm's sphere cover reaches at most about this past each geom"},
            Range{0.002, 0.05});
 }
 
@@ -35,8 +42,7 @@ std::vector<int> grasp_order(const GraspScene& s, const GraspEnvParams& p) {
 
 GraspEnv::GraspEnv(const mjModel* m, const Arm& arm, const GraspScene& s, std::vector<int> order,
                    const GraspEnvParams& p, double dt)
-    : Environment(m, arm, dt), s_(s), p_(p), order_(std::move(order)), map_(s, p.map),
-      clear_(s, arm, [&] {
+    : Environment(m, arm, dt), s_(s), p_(p), order_(std::move(order)), map_(s, p.map), clear_(s, arm, [&] {
         ClearanceOptions o = p.clearance;
         o.patch_radius = p.map.patch_radius;
         return o;
@@ -188,7 +194,8 @@ void GraspEnv::after_step(const Cycle& c) {
   ClearanceReading cr;
   clear_.read(d, exempt_, p_.clearance_far, cr);
   for (int k = 0; k < kClasses; ++k)
-    tally_.min_clearance[static_cast<std::size_t>(k)] = std::min(tally_.min_clearance[static_cast<std::size_t>(k)], cr.min[static_cast<std::size_t>(k)]);
+    tally_.min_clearance[static_cast<std::size_t>(k)] =
+        std::min(tally_.min_clearance[static_cast<std::size_t>(k)], cr.min[static_cast<std::size_t>(k)]);
 
   // Placed once it came to rest inside the bin; it stays placed while it is inside (objects on top
   // of each other jiggle above v_rest now and then).

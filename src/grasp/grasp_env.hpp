@@ -30,9 +30,10 @@ namespace sa {
 
 struct GraspEnvParams {
   std::vector<std::string> order{"red", "green", "blue"};  // task.order: the colours to clear, in order
-  int objects = 6;             // task.objects: how many objects of that order to clear
-  double v_rest = 0.05;        // task.v_rest, m/s: an object in the bin slower than this is placed
-  double grasp_radius = 0.05;  // contacts.grasp_radius, m: gripper contacts with an object this close to the tcp are the grasp
+  int objects = 6;                                         // task.objects: how many objects of that order to clear
+  double v_rest = 0.05;  // task.v_rest, m/s: an object in the bin slower than this is placed
+  double grasp_radius =
+      0.05;  // contacts.grasp_radius, m: gripper contacts with an object this close to the tcp are the grasp
   double clearance_far = 0.3;  // contacts.clearance_far, m: clearances beyond this are reported as this
   CollisionMapOptions map;     // map.*
   ClearanceOptions clearance;  // clearance.cover (patch_radius is the map's)

@@ -46,20 +46,32 @@ Schema grasp_schema() {
   s.set_default("modulation.sigma", 0.02);
   s.set_default("modulation.cutoff", 0.06);
   // The operator model's keys before the literature-based model (their meaning changed).
-  for (const auto& [o, n] : std::initializer_list<std::pair<const char*, const char*>>{
-           {"operator.sigma_bias", "operator.sigma_lateral"}, {"operator.k_fitts", "operator.fitts_b"},
-           {"operator.tau_steer", "operator.tau"}})
+  for (const auto& [o, n] :
+       std::initializer_list<std::pair<const char*, const char*>>{{"operator.sigma_bias", "operator.sigma_lateral"},
+                                                                  {"operator.k_fitts", "operator.fitts_b"},
+                                                                  {"operator.tau_steer", "operator.tau"}})
     s.rename(o, n);
   // Keys of earlier versions (grasp.* and grasp.operator.*) and their names now.
-  for (const auto& [o, n] : std::initializer_list<std::pair<const char*, const char*>>{
-           {"grasp.mode", "mode"}, {"grasp.scene", "scene"}, {"grasp.objects", "task.objects"},
-           {"grasp.order", "task.order"}, {"grasp.time_limit", "run.time_limit"}, {"grasp.dt", "run.dt"},
-           {"grasp.gain", "operator.gain"}, {"grasp.u_max", "task.u_max"}, {"grasp.omega_max", "task.omega_max"},
-           {"grasp.source", "operator.source"}, {"grasp.log", "operator.log"},
-           {"grasp.grasp_radius", "contacts.grasp_radius"}, {"grasp.v_rest", "task.v_rest"},
-           {"grasp.probe_far", "contacts.clearance_far"}, {"grasp.cycles_csv", "record.cycles"},
-           {"grasp.render", "render.enabled"}, {"grasp.render_width", "render.width"},
-           {"grasp.render_height", "render.height"}, {"grasp.camera", "render.camera"}})
+  for (const auto& [o, n] :
+       std::initializer_list<std::pair<const char*, const char*>>{{"grasp.mode", "mode"},
+                                                                  {"grasp.scene", "scene"},
+                                                                  {"grasp.objects", "task.objects"},
+                                                                  {"grasp.order", "task.order"},
+                                                                  {"grasp.time_limit", "run.time_limit"},
+                                                                  {"grasp.dt", "run.dt"},
+                                                                  {"grasp.gain", "operator.gain"},
+                                                                  {"grasp.u_max", "task.u_max"},
+                                                                  {"grasp.omega_max", "task.omega_max"},
+                                                                  {"grasp.source", "operator.source"},
+                                                                  {"grasp.log", "operator.log"},
+                                                                  {"grasp.grasp_radius", "contacts.grasp_radius"},
+                                                                  {"grasp.v_rest", "task.v_rest"},
+                                                                  {"grasp.probe_far", "contacts.clearance_far"},
+                                                                  {"grasp.cycles_csv", "record.cycles"},
+                                                                  {"grasp.render", "render.enabled"},
+                                                                  {"grasp.render_width", "render.width"},
+                                                                  {"grasp.render_height", "render.height"},
+                                                                  {"grasp.camera", "render.camera"}})
     s.rename(o, n);
   for (const KeySpec& k : std::vector<KeySpec>(s.keys()))
     for (const char* prefix : {"operator.", "map."})
@@ -78,7 +90,8 @@ std::unique_ptr<GraspSetup> grasp_setup(Settings& s, bool probe) {
   const Vec7 home = arm_home(g->m.get(), g->arm);
   s.resolve("task.nominal", std::vector<double>(home.begin(), home.end()), scene_name(g->m.get()) + ": keyframe home");
   arbiter_defaults_resolve(s);
-  s.resolve("task.rho.clearance", 0.0, "mode \"" + std::get<std::string>(*s.get("mode")) + "\" (no default for it: off)");
+  s.resolve("task.rho.clearance", 0.0,
+            "mode \"" + std::get<std::string>(*s.get("mode")) + "\" (no default for it: off)");
   s.read([&](KeyVisitor& v) { grasp_keys(v, g->p); });
   g->scene = grasp_scene_make(g->m.get());
   g->order = grasp_order(g->scene, g->p.env);
@@ -97,7 +110,8 @@ std::unique_ptr<GraspSetup> grasp_setup(Settings& s, bool probe) {
     // What the operator sees of the scene at the start (its route) and what it is told of the robot.
     DataPtr d = data_make(g->m.get());
     scene_reset(g->m.get(), d.get(), "home");
-    g->op.route = {route_solids(g->scene, d.get()), gripper_side_reach(g->scene, d.get()), fingertip_depth(g->scene, d.get())};
+    g->op.route = {route_solids(g->scene, d.get()), gripper_side_reach(g->scene, d.get()),
+                   fingertip_depth(g->scene, d.get())};
     const std::string& told = g->p.op.told;
     g->op.told_assists = told == "arbiter" ? arbiter_make(g->p.common.mode, s)->assists() : told == "assists";
     if (probe) {
@@ -109,10 +123,32 @@ std::unique_ptr<GraspSetup> grasp_setup(Settings& s, bool probe) {
 }
 
 std::vector<std::string> GraspRecorder::extra_columns() const {
-  return {"phase", "target", "predicted", "predicted_confidence", "held_obj", "placed", "v_x_mps", "v_y_mps", "v_z_mps", "obj_x_m",
-          "obj_y_m", "obj_z_m", "obj_speed_mps", "yaw_goal_rad", "clearance_m", "clearance_perceived_m", "margin_m",
-          "reliance", "clearance_pairs", "clearance_acting", "contacts", "predicted_closest", "predicted_maxent",
-          "maxent_p_top", "maxent_entropy_nats", "protective_stop"};
+  return {"phase",
+          "target",
+          "predicted",
+          "predicted_confidence",
+          "held_obj",
+          "placed",
+          "v_x_mps",
+          "v_y_mps",
+          "v_z_mps",
+          "obj_x_m",
+          "obj_y_m",
+          "obj_z_m",
+          "obj_speed_mps",
+          "yaw_goal_rad",
+          "clearance_m",
+          "clearance_perceived_m",
+          "margin_m",
+          "reliance",
+          "clearance_pairs",
+          "clearance_acting",
+          "contacts",
+          "predicted_closest",
+          "predicted_maxent",
+          "maxent_p_top",
+          "maxent_entropy_nats",
+          "protective_stop"};
 }
 
 void GraspRecorder::extra(const Cycle&, std::vector<double>& v) const {
@@ -128,18 +164,37 @@ void GraspRecorder::extra(const Cycle&, std::vector<double>& v) const {
   const OperatorModel* om = op_.model();
   double p_top = 0;
   for (double q : task_.maxent().p()) p_top = std::max(p_top, q);
-  v = {static_cast<double>(op_.phase()), static_cast<double>(target), static_cast<double>(task_.predicted()),
-       task_.confidence(), static_cast<double>(env_.held_object()), static_cast<double>(placed), op_.v().x(), op_.v().y(),
-       op_.v().z(), obj.x(), obj.y(), obj.z(), speed, task_.yaw_goal(), op_.clearance(),
-       om ? om->perceived_clearance() : NAN, om ? om->margin() : NAN, om ? om->reliance() : NAN,
-       static_cast<double>(task_.clearance_pairs()), static_cast<double>(task_.clearance_acting()),
-       static_cast<double>(env_.contacts()), static_cast<double>(task_.closest().predicted()),
-       static_cast<double>(task_.maxent().predicted()), p_top, task_.maxent().entropy(),
+  v = {static_cast<double>(op_.phase()),
+       static_cast<double>(target),
+       static_cast<double>(task_.predicted()),
+       task_.confidence(),
+       static_cast<double>(env_.held_object()),
+       static_cast<double>(placed),
+       op_.v().x(),
+       op_.v().y(),
+       op_.v().z(),
+       obj.x(),
+       obj.y(),
+       obj.z(),
+       speed,
+       task_.yaw_goal(),
+       op_.clearance(),
+       om ? om->perceived_clearance() : NAN,
+       om ? om->margin() : NAN,
+       om ? om->reliance() : NAN,
+       static_cast<double>(task_.clearance_pairs()),
+       static_cast<double>(task_.clearance_acting()),
+       static_cast<double>(env_.contacts()),
+       static_cast<double>(task_.closest().predicted()),
+       static_cast<double>(task_.maxent().predicted()),
+       p_top,
+       task_.maxent().entropy(),
        env_.stopped() ? 1.0 : 0.0};
 }
 
 void prediction_summary(const Recorder& rec, nlohmann::json& out) {
-  const std::vector<double> target = rec.column("target"), held = rec.column("held_obj"), entropy = rec.column("maxent_entropy_nats");
+  const std::vector<double> target = rec.column("target"), held = rec.column("held_obj"),
+                            entropy = rec.column("maxent_entropy_nats");
   for (const char* rule : {"closest", "maxent"}) {
     const std::vector<double> pred = rec.column(std::string("predicted_") + rule);
     // Cycles the operator is going for an object with none held: the top goal is its target.
@@ -229,7 +284,10 @@ TrialResult GraspTrial::run(int trial, std::uint64_t seed, const std::function<v
   const std::vector<double> acting = rec.column("clearance_acting");
   prediction_summary(rec, r.activity);
   r.activity["clearance_acting_cycles_fraction"] =
-      acting.empty() ? 0.0 : static_cast<double>(std::count_if(acting.begin(), acting.end(), [](double a) { return a > 0; })) / static_cast<double>(acting.size());
+      acting.empty()
+          ? 0.0
+          : static_cast<double>(std::count_if(acting.begin(), acting.end(), [](double a) { return a > 0; })) /
+                static_cast<double>(acting.size());
   return r;
 }
 
@@ -295,7 +353,8 @@ namespace {
 // its seed run alone).
 class GraspTrialRun final : public ExperimentTrial {
  public:
-  GraspTrialRun(const GraspSetup& g, const Settings& s, int i, std::uint64_t seed) : trial(g, s, seed), i_(i), seed_(seed) {}
+  GraspTrialRun(const GraspSetup& g, const Settings& s, int i, std::uint64_t seed)
+      : trial(g, s, seed), i_(i), seed_(seed) {}
   void run(const std::function<void(const Cycle&)>& on_cycle) override { result = trial.run(i_ + 1, seed_, on_cycle); }
   const mjData* data() const override { return trial.env.data(); }
 
@@ -331,21 +390,23 @@ class GraspRun final : public ExperimentJob {
     GraspTrial& trial = run.trial;
     const TrialResult& r = run.result;
     if (p.common.render.enabled && i == 0)
-      png_write(out.file("scene.png"), side_by_side(start_, renderer->render(trial.env.forward(), p.common.render.camera)));
+      png_write(out.file("scene.png"),
+                side_by_side(start_, renderer->render(trial.env.forward(), p.common.render.camera)));
     if (p.cycles_csv == "all" || (p.cycles_csv == "first" && i == 0))
       write_text(out.file("trial_" + std::to_string(i + 1) + ".csv"), trial.rec.csv());
-    write_text(out.file("commands_" + std::to_string(i + 1) + ".csv"),
-               command_log_format(trial.op.commands(), command_log_header(s_, i + 1, seed_ + static_cast<std::uint64_t>(i))));
+    write_text(
+        out.file("commands_" + std::to_string(i + 1) + ".csv"),
+        command_log_format(trial.op.commands(), command_log_header(s_, i + 1, seed_ + static_cast<std::uint64_t>(i))));
     per_trial_.push_back(result_json(r));
     const GraspTally& c = r.tally;
     completed_ += r.completed ? 1 : 0;
     if (failure_.empty() && r.stop_reason.rfind("simulation unstable", 0) == 0) failure_ = r.stop_reason;
-    std::cout << "trial " << (i + 1) << "/" << p.common.trials << " (" << p.common.mode << "): " << r.stop_reason << ", "
-              << c.objects_placed << "/" << c.objects_target << " placed, time " << r.completion_time << " s, collisions "
-              << c.collisions() << " (" << c.onsets[kObstacle] << " obstacles, " << c.onsets[kBin] << " bin, "
-              << c.onsets[kObject] << " objects, " << c.onsets[kTable] << " table; " << c.target_table_onsets
-              << " fingers on the table at the target, not counted), min clearance " << c.min_clearance_all()
-              << " m, grasps " << c.grasp_attempts << " (" << c.grasp_failures << " failed)\n";
+    std::cout << "trial " << (i + 1) << "/" << p.common.trials << " (" << p.common.mode << "): " << r.stop_reason
+              << ", " << c.objects_placed << "/" << c.objects_target << " placed, time " << r.completion_time
+              << " s, collisions " << c.collisions() << " (" << c.onsets[kObstacle] << " obstacles, " << c.onsets[kBin]
+              << " bin, " << c.onsets[kObject] << " objects, " << c.onsets[kTable] << " table; "
+              << c.target_table_onsets << " fingers on the table at the target, not counted), min clearance "
+              << c.min_clearance_all() << " m, grasps " << c.grasp_attempts << " (" << c.grasp_failures << " failed)\n";
     return trial.rec.csv(/*timing=*/false);
   }
 
@@ -360,7 +421,8 @@ class GraspRun final : public ExperimentJob {
     // Mean, std and n over the trials of every per-trial number that is not the trial's identity.
     // (A number a trial lacks, e.g. margin_kept_m of a trial never near a solid, is left out.)
     for (const auto& [key, value] : per_trial_[0].items()) {
-      if (key == "trial" || key == "seed" || value.is_object() || value.is_array() || value.is_string() || value.is_boolean())
+      if (key == "trial" || key == "seed" || value.is_object() || value.is_array() || value.is_string() ||
+          value.is_boolean())
         continue;
       std::vector<double> v;
       for (const nlohmann::json& t : per_trial_)
@@ -378,12 +440,9 @@ class GraspRun final : public ExperimentJob {
       metrics["activity"][key] = mean_std(v);
     }
     const AssistanceProbe& a = g_->probe;
-    metrics["assistance"] = {{"margin_m", a.measure.margin},
-                             {"capture_m", a.measure.capture},
-                             {"capture_offsets_m", a.offsets},
-                             {"capture_errors_m", a.errors},
-                             {"probe_sim_s", a.sim_s},
-                             {"cover_protrusion_m", g_->cover_protrusion}};
+    metrics["assistance"] = {{"margin_m", a.measure.margin},   {"capture_m", a.measure.capture},
+                             {"capture_offsets_m", a.offsets}, {"capture_errors_m", a.errors},
+                             {"probe_sim_s", a.sim_s},         {"cover_protrusion_m", g_->cover_protrusion}};
     metrics["per_trial"] = per_trial_;
     return metrics;
   }
@@ -406,14 +465,24 @@ std::string grasp_summary(const nlohmann::json& m, const std::string& out) {
 }
 
 const bool registered = Registry<ExperimentDef>::add(
-    {"grasp", "Clearing task (paper Fig. 2, 4): the arbiters compared with an operator", grasp_schema,
+    {"grasp",
+     "Clearing task (paper Fig. 2, 4): the arbiters compared with an operator",
+     grasp_schema,
      [](Settings& s, std::uint64_t seed, bool check_only) -> std::unique_ptr<ExperimentJob> {
        return std::make_unique<GraspRun>(s, seed, check_only);
      },
      grasp_summary,
-     {{"--log", "Replay a recorded 50 Hz command log (CSV t,vx,vy,vz,grip)", "operator.log", {"operator.source=\"replay\""}, true},
-      {"--joystick", "Drive with a Linux joystick device, e.g. /dev/input/js0", "operator.joystick.device",
-       {"operator.source=\"joystick\""}, false, "--log"}},
+     {{"--log",
+       "Replay a recorded 50 Hz command log (CSV t,vx,vy,vz,grip)",
+       "operator.log",
+       {"operator.source=\"replay\""},
+       true},
+      {"--joystick",
+       "Drive with a Linux joystick device, e.g. /dev/input/js0",
+       "operator.joystick.device",
+       {"operator.source=\"joystick\""},
+       false,
+       "--log"}},
      // A replay runs under the config its command log was recorded with, for the keys not given now.
      replay_config});
 

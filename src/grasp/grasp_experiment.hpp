@@ -27,12 +27,12 @@
 namespace sa {
 
 struct GraspParams {
-  CommonParams common;     // mode, scene, run.dt, solver.*, render.*
-  GraspEnvParams env;      // task.order, .objects, .v_rest, contacts.*, map.*
-  GraspTaskParams task;    // task.rho.*, .omega, .nominal (posture), .u_max, .omega_max
-  GraspSourceParams source;  // operator.source, .log, .gain, .joystick.*
-  OperatorParams op;       // operator.*: the simulated operator
-  double time_limit = 120;  // s of simulated time per trial
+  CommonParams common;             // mode, scene, run.dt, solver.*, render.*
+  GraspEnvParams env;              // task.order, .objects, .v_rest, contacts.*, map.*
+  GraspTaskParams task;            // task.rho.*, .omega, .nominal (posture), .u_max, .omega_max
+  GraspSourceParams source;        // operator.source, .log, .gain, .joystick.*
+  OperatorParams op;               // operator.*: the simulated operator
+  double time_limit = 120;         // s of simulated time per trial
   std::string cycles_csv = "all";  // which trials write trial_<n>.csv: all, first or none (~14 kB/s of sim)
 };
 void grasp_keys(KeyVisitor& v, GraspParams& p);
@@ -61,19 +61,20 @@ struct TrialResult {
   bool completed = false;      // every object of the order rests in the bin
   double completion_time = 0;  // s of simulated time (the time limit if not completed)
   double sim_time = 0;
-  std::string stop_reason;     // "completed", "input_ended", "time_limit", or the instability
+  std::string stop_reason;  // "completed", "input_ended", "time_limit", or the instability
   GraspTally tally;
-  double wall_s = 0, cpu_s = 0;  // the trial's run, wall clock and thread CPU
-  double reliance = 0;           // the simulated operator's at the end
-  int approaches = 0;            // its close approaches that ended clear
+  double wall_s = 0, cpu_s = 0;     // the trial's run, wall clock and thread CPU
+  double reliance = 0;              // the simulated operator's at the end
+  int approaches = 0;               // its close approaches that ended clear
   nlohmann::json solver, activity;  // solver_summary, activity_summary
-  nlohmann::json operation;         // operator_summary (grasp/grasp_operator.hpp): time per phase, margin kept, the floor
+  nlohmann::json operation;  // operator_summary (grasp/grasp_operator.hpp): time per phase, margin kept, the floor
 };
 
 // The grasping columns besides the common ones.
 class GraspRecorder final : public Recorder {
  public:
-  GraspRecorder(const GraspEnv& env, const GraspOperator& op, const GraspTask& task) : env_(env), op_(op), task_(task) {}
+  GraspRecorder(const GraspEnv& env, const GraspOperator& op, const GraspTask& task)
+      : env_(env), op_(op), task_(task) {}
 
  protected:
   std::vector<std::string> extra_columns() const override;
@@ -101,7 +102,7 @@ struct GraspTrial {
   std::unique_ptr<Solver> solver;
   GraspRecorder rec;
   Episode episode;
-  EpisodeLimits limits;  // run.time_limit, task.u_max, 2 s of grace (objects may still be falling)
+  EpisodeLimits limits;      // run.time_limit, task.u_max, 2 s of grace (objects may still be falling)
   OperatorParams op_params;  // for the trial's floor (v_max, the waits)
 
   GraspTrial(const GraspSetup& g, const Settings& s, std::uint64_t seed);

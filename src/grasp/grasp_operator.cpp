@@ -15,7 +15,8 @@
 namespace sa {
 
 void grasp_source_keys(KeyVisitor& v, GraspSourceParams& p) {
-  v.choice(p.source, {"operator.source", "", "who gives the commands: the simulated operator, a command log, a joystick"},
+  v.choice(p.source,
+           {"operator.source", "", "who gives the commands: the simulated operator, a command log, a joystick"},
            {"simulated", "replay", "joystick"});
   v.text(p.log, {"operator.log", "", "command log to replay (CSV t,vx,vy,vz,grip) for operator.source = replay"});
   v.number(p.gain, {"operator.gain", "1", "h_t = phi_t + gain v dt"}, kPositive);
@@ -23,12 +24,14 @@ void grasp_source_keys(KeyVisitor& v, GraspSourceParams& p) {
   std::vector<double> axes{p.joystick.axes.begin(), p.joystick.axes.end()};
   std::vector<double> signs{p.joystick.signs.begin(), p.joystick.signs.end()};
   v.numbers(axes, {"operator.joystick.axes", "1", "joystick axis per world x, y, z"}, Range{0, 15}, 3);
-  v.numbers(signs, {"operator.joystick.signs", "1", "sign per world x, y, z (stick up/left is negative)"}, Range{-1, 1}, 3);
+  v.numbers(signs, {"operator.joystick.signs", "1", "sign per world x, y, z (stick up/left is negative)"}, Range{-1, 1},
+            3);
   for (int i = 0; i < 3; ++i) {
     p.joystick.axes[static_cast<std::size_t>(i)] = static_cast<int>(axes[static_cast<std::size_t>(i)]);
     p.joystick.signs[static_cast<std::size_t>(i)] = signs[static_cast<std::size_t>(i)];
   }
-  v.integer(p.joystick.grip_button, {"operator.joystick.grip_button", "1", "button that toggles the grip"}, Range{0, 255});
+  v.integer(p.joystick.grip_button, {"operator.joystick.grip_button", "1", "button that toggles the grip"},
+            Range{0, 255});
   v.integer(p.joystick.end_button, {"operator.joystick.end_button", "1", "button that ends the run"}, Range{0, 255});
 }
 
@@ -36,7 +39,8 @@ std::unique_ptr<CommandSource> command_source_make(const GraspSourceParams& p, c
                                                    const GraspScene& scene, const std::vector<int>& order, double dt,
                                                    std::uint64_t seed, const OperatorSetting& setting) {
   if (p.source == "replay") {
-    if (p.log.empty()) throw InputError("key 'operator.source' = \"replay\" needs operator.log = \"FILE.csv\" (a command log)");
+    if (p.log.empty())
+      throw InputError("key 'operator.source' = \"replay\" needs operator.log = \"FILE.csv\" (a command log)");
     return std::make_unique<LogReplay>(command_log_load(p.log), dt);
   }
   if (p.source == "joystick") {
@@ -61,7 +65,8 @@ std::string given_text(const Config& c, const char* key, const char* old) {
 }
 
 bool replay_neutral(const std::string& key) {
-  return key == "operator.source" || key == "operator.log" || key.rfind("record.", 0) == 0 || key.rfind("render.", 0) == 0;
+  return key == "operator.source" || key == "operator.log" || key.rfind("record.", 0) == 0 ||
+         key.rfind("render.", 0) == 0;
 }
 
 // The leaves of a nested config, by dotted name.
@@ -103,8 +108,9 @@ std::vector<std::string> replay_config_differences(const Settings& s, const std:
   if (path.empty()) return {};  // command_source_make says what is missing
   const CommandLog log = command_log_read(path);
   if (!log.config.is_object())
-    return {"the log records no config (written by hand or by an earlier sabench): it replays under this run's, "
-            "which may not be the one it was recorded under"};
+    return {
+        "the log records no config (written by hand or by an earlier sabench): it replays under this run's, "
+        "which may not be the one it was recorded under"};
   std::map<std::string, nlohmann::json> was, now;
   flat(log.config, "", was);
   flat(s.effective(), "", now);
@@ -116,7 +122,8 @@ std::vector<std::string> replay_config_differences(const Settings& s, const std:
     else if (w->second != v) diff.push_back(k + " is " + v.dump() + ", the log was recorded under " + w->second.dump());
   }
   for (const auto& [k, v] : was)
-    if (!replay_neutral(k) && !now.count(k)) diff.push_back(k + " has no value, the log was recorded under " + v.dump());
+    if (!replay_neutral(k) && !now.count(k))
+      diff.push_back(k + " has no value, the log was recorded under " + v.dump());
   return diff;
 }
 
@@ -163,7 +170,8 @@ void operator_summary(const Recorder& rec, double dt, double v_max, double waits
     const bool transport = !stopped && (ph == static_cast<int>(Ph::Approach) || ph == static_cast<int>(Ph::Carry));
     if (transport && clear[i] < kNear && Vec3(vx[i], vy[i], vz[i]).norm() > 0.1 * v_max) near.push_back(clear[i]);
   }
-  for (std::size_t k = 0; k < 8; ++k) out[std::string("phase_time_") + OperatorModel::phase_name(phases[k]) + "_s"] = t[k];
+  for (std::size_t k = 0; k < 8; ++k)
+    out[std::string("phase_time_") + OperatorModel::phase_name(phases[k]) + "_s"] = t[k];
   double path = 0;
   const std::vector<CycleRow>& rows = rec.rows();
   for (std::size_t i = 1; i < rows.size(); ++i) path += (rows[i].phi - rows[i - 1].phi).norm();

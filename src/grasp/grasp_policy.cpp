@@ -8,13 +8,24 @@ namespace sa {
 using V2 = Eigen::Vector2d;
 
 void grasp_policy_keys(KeyVisitor& v, GraspPolicyParams& p) {
-  v.number(p.gain, {"task.policy.gain", "1/s", "blending's policy: velocity gain towards the waypoint (5: Javdani et al.'s target policy, ada_assistance_policy AssistancePolicyOneTarget), capped at operator.v_max"},
+  v.number(p.gain,
+           {"task.policy.gain", "1/s",
+            "blending's policy: velocity gain towards the waypoint (5: Javdani et al.'s target policy, "
+            "ada_assistance_policy AssistancePolicyOneTarget), capped at operator.v_max"},
            kPositive);
-  v.number(p.clearance, {"task.policy.clearance", "m", "the policy's path: fingertips this far above every solid near the way over (assumed, 3 cm)"},
+  v.number(p.clearance,
+           {"task.policy.clearance", "m",
+            "the policy's path: fingertips this far above every solid near the way over (assumed, 3 cm)"},
            kNonNegative);
-  v.number(p.table_clearance, {"task.policy.table_clearance", "m", "the policy's fingertips never lower than this above the table top (assumed: the operator model's tol_fine)"},
-           kNonNegative);
-  v.number(p.near, {"task.policy.near", "m", "within this distance to the side of an object the policy aligns at the current height, beyond it goes over the solids (assumed: the operator model's tol_coarse)"},
+  v.number(
+      p.table_clearance,
+      {"task.policy.table_clearance", "m",
+       "the policy's fingertips never lower than this above the table top (assumed: the operator model's tol_fine)"},
+      kNonNegative);
+  v.number(p.near,
+           {"task.policy.near", "m",
+            "within this distance to the side of an object the policy aligns at the current height, beyond it goes "
+            "over the solids (assumed: the operator model's tol_coarse)"},
            kPositive);
   cost_to_go_keys(v, p.ctg);
 }

@@ -38,8 +38,7 @@ GraspScene grasp_scene_make(const mjModel* m) {
     o.colour = name.substr(4, us - 4);
     o.body = b;
     const int j = m->body_jntadr[b];
-    if (j < 0 || m->jnt_type[j] != mjJNT_FREE)
-      throw InputError("scene body '" + name + "': expected a free joint");
+    if (j < 0 || m->jnt_type[j] != mjJNT_FREE) throw InputError("scene body '" + name + "': expected a free joint");
     o.qpos_adr = m->jnt_qposadr[j];
     o.dof_adr = m->jnt_dofadr[j];
     o.main_geom = scene_id(m, mjOBJ_GEOM, name);

@@ -14,7 +14,7 @@ namespace sa {
 struct GraspObject {
   std::string name, colour;  // "obj_red_1", "red"
   int body = -1;
-  int main_geom = -1;        // the geom named like the body (box or cylinder)
+  int main_geom = -1;  // the geom named like the body (box or cylinder)
   int qpos_adr = -1, dof_adr = -1;
   bool cylinder = false;
   Vec3 half = Vec3::Zero();  // half extents of the main geom (cylinder: r, r, h/2)
@@ -24,18 +24,18 @@ struct GraspScene {
   const mjModel* m = nullptr;
   std::vector<GraspObject> objects;  // in body order
   int table_geom = -1;
-  std::vector<int> obstacle_geoms;    // obstacle_<n>
-  std::vector<int> bin_geoms;         // children of body "bin"
-  std::vector<int> world_geoms;       // other static geoms the robot may hit (legs, stand, pedestal)
+  std::vector<int> obstacle_geoms;  // obstacle_<n>
+  std::vector<int> bin_geoms;       // children of body "bin"
+  std::vector<int> world_geoms;     // other static geoms the robot may hit (legs, stand, pedestal)
   int bin_body = -1;
   Vec3 bin_lo = Vec3::Zero(), bin_hi = Vec3::Zero();  // inside of the bin (world), above its floor
   int tcp_site = -1;
   int gripper_act = -1;
   double grip_open = -0.4, grip_closed = 0.9;  // actuator ctrlrange
-  int gripper_base = -1;               // body; the gripper is its subtree
-  std::vector<char> robot_geom;        // per geom: 1 arm link, 2 gripper (palm, fingers, pads)
-  std::vector<char> pad_geom;          // per geom: 1 finger A pad/tip, 2 finger B or C pad/tip
-  double table_z = 0.7;                // table top height
+  int gripper_base = -1;                       // body; the gripper is its subtree
+  std::vector<char> robot_geom;                // per geom: 1 arm link, 2 gripper (palm, fingers, pads)
+  std::vector<char> pad_geom;                  // per geom: 1 finger A pad/tip, 2 finger B or C pad/tip
+  double table_z = 0.7;                        // table top height
 };
 
 // Reads the scene. Throws InputError naming what is missing.

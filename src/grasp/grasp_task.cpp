@@ -13,15 +13,22 @@ void grasp_task_keys(KeyVisitor& v, GraspTaskParams& p) {
   v.number(p.rho_eff_ori, {"task.rho.eff_ori", "1", "weight of EffOri (eq. 8), 0 = off"}, kNonNegative);
   posture_keys(v, p.posture);
   std::optional<double> rho_clearance;
-  v.number(rho_clearance, {"task.rho.clearance", "1", "weight of ArmClearance, the whole arm's clearance as a cost (any arbiter), 0 = off"},
-           kNonNegative, "mode: the arbiter's default (on in modulation: the paper's collision-free null-space term), else off");
+  v.number(
+      rho_clearance,
+      {"task.rho.clearance", "1", "weight of ArmClearance, the whole arm's clearance as a cost (any arbiter), 0 = off"},
+      kNonNegative,
+      "mode: the arbiter's default (on in modulation: the paper's collision-free null-space term), else off");
   if (rho_clearance) p.rho_clearance = *rho_clearance;
-  v.number(p.move, {"task.clearance.move", "m", "ArmClearance's pairs: those within d_influence plus this much motion at x_t (a cycle's at the task's speeds)"},
-           Range{0.0, 0.5});
+  v.number(
+      p.move,
+      {"task.clearance.move", "m",
+       "ArmClearance's pairs: those within d_influence plus this much motion at x_t (a cycle's at the task's speeds)"},
+      Range{0.0, 0.5});
   damper_keys(v, p.damper);
   v.number(p.u_max, {"task.u_max", "m", "|u_t| is clipped to this, per cycle"}, kPositive);
   v.number(p.omega_max, {"task.omega_max", "rad/s", "the orientation goal turns at most this fast"}, kPositive);
-  v.number(p.grid_cell, {"history.grid_cell", "m", "hash-grid cell of e_{0:t}; a kernel query visits the cells within its cut-off"},
+  v.number(p.grid_cell,
+           {"history.grid_cell", "m", "hash-grid cell of e_{0:t}; a kernel query visits the cells within its cut-off"},
            Range{1e-3, 10});
   predictor_keys(v, p.predictor);
   grasp_policy_keys(v, p.policy);
@@ -60,7 +67,8 @@ int GraspTask::clearance_acting() const {
   if (!problem_.frame().kin) return 0;
   int n = 0;
   Vec3 c, nn;
-  for (const ClearancePair& k : cost_set_.pairs) n += pair_clearance(problem_.frame(), cost_set_, k, c, nn) < k.d_lo + ClearanceRows::kActiveTol;
+  for (const ClearancePair& k : cost_set_.pairs)
+    n += pair_clearance(problem_.frame(), cost_set_, k, c, nn) < k.d_lo + ClearanceRows::kActiveTol;
   return n;
 }
 

@@ -35,9 +35,9 @@ struct GraspTaskParams {
   double rho_clearance = 0;  // ArmClearance, 0 = off (see above)
   double move = 0.03;        // m: the cost's pairs: those that can come within d_influence after this much motion
   DamperParams damper;       // both forms'
-  double u_max = 0.02;     // m per cycle: |u_t| is clipped to this
-  double omega_max = 1.5;  // rad/s: the orientation goal moves at most this fast (joint 7: 3.2 rad/s)
-  double grid_cell = 0.06; // hash-grid cell of e_{0:t}, m
+  double u_max = 0.02;       // m per cycle: |u_t| is clipped to this
+  double omega_max = 1.5;    // rad/s: the orientation goal moves at most this fast (joint 7: 3.2 rad/s)
+  double grid_cell = 0.06;   // hash-grid cell of e_{0:t}, m
   PredictorParams predictor;
   GraspPolicyParams policy;  // task.policy.*, task.cost_to_go.*; the operator's grasp pose and v_max set by grasp_setup
 };

@@ -11,7 +11,9 @@
 namespace sa {
 
 void operator_keys(KeyVisitor& v, OperatorParams& p) {
-  v.choice(p.profile, {"operator.profile", "", "the simulated operator (docs/grasping.md \"Operator profiles\"): the defaults of its keys below"},
+  v.choice(p.profile,
+           {"operator.profile", "",
+            "the simulated operator (docs/grasping.md \"Operator profiles\"): the defaults of its keys below"},
            operator_profile_names());
   // A key whose default is the profile's.
   const auto profiled = [&](double& f, const Key& k, const Range& r) {
@@ -19,46 +21,68 @@ void operator_keys(KeyVisitor& v, OperatorParams& p) {
     v.number(o, k, r, "operator.profile");
     if (o) f = *o;
   };
-  profiled(p.delay, {"operator.delay", "s", "reaction time: a decision reaches the robot this much later"}, Range{0, 2});
-  profiled(p.sigma_lateral, {"operator.sigma_lateral", "m", "per thing and trial: how wrong the operator judges its position across the view"},
+  profiled(p.delay, {"operator.delay", "s", "reaction time: a decision reaches the robot this much later"},
+           Range{0, 2});
+  profiled(p.sigma_lateral,
+           {"operator.sigma_lateral", "m",
+            "per thing and trial: how wrong the operator judges its position across the view"},
            kNonNegative);
-  profiled(p.sigma_depth, {"operator.sigma_depth", "m", "per thing and trial: how wrong along the view direction (depth)"},
+  profiled(p.sigma_depth,
+           {"operator.sigma_depth", "m", "per thing and trial: how wrong along the view direction (depth)"},
            kNonNegative);
-  profiled(p.sigma_motor, {"operator.sigma_motor", "1", "signal-dependent stick noise, per unit deflection"}, kNonNegative);
+  profiled(p.sigma_motor, {"operator.sigma_motor", "1", "signal-dependent stick noise, per unit deflection"},
+           kNonNegative);
   profiled(p.fitts_b, {"operator.fitts_b", "s/bit", "Fitts' law slope b: the closed-loop gain is ln 2 / b"}, kPositive);
   profiled(p.tau, {"operator.tau", "s", "steering law near solids: |v| <= W_eff / tau, W_eff = 2 (clearance - margin)"},
            kPositive);
-  profiled(p.k_margin, {"operator.k_margin", "1", "the margin kept from solids, in spreads of the clearance's misjudgement"},
+  profiled(p.k_margin,
+           {"operator.k_margin", "1", "the margin kept from solids, in spreads of the clearance's misjudgement"},
            kNonNegative);
-  profiled(p.rho_0, {"operator.rho_0", "1", "reliance on the assistance at the start (from being told it exists)"}, kFraction);
-  profiled(p.eta, {"operator.eta", "1", "reliance's learning rate: rho <- rho + eta (outcome - rho)"}, kFraction);
-  profiled(p.p_noise, {"operator.p_noise", "1", "noisy pilot: per axis and cycle, the probability of a random deflection"},
+  profiled(p.rho_0, {"operator.rho_0", "1", "reliance on the assistance at the start (from being told it exists)"},
            kFraction);
-  profiled(p.p_lag, {"operator.p_lag", "1", "laggy pilot: per cycle, the probability of repeating the previous command"},
+  profiled(p.eta, {"operator.eta", "1", "reliance's learning rate: rho <- rho + eta (outcome - rho)"}, kFraction);
+  profiled(p.p_noise,
+           {"operator.p_noise", "1", "noisy pilot: per axis and cycle, the probability of a random deflection"},
+           kFraction);
+  profiled(p.p_lag,
+           {"operator.p_lag", "1", "laggy pilot: per cycle, the probability of repeating the previous command"},
            Range{0, 0.99});
-  v.number(p.latency, {"operator.latency", "s", "display and transmission delay, on top of the reaction time"}, Range{0, 5});
-  v.number(p.wait_latency, {"operator.wait_latency", "s", "from this latency on the operator moves and waits (Ferrell 1965)"},
+  v.number(p.latency, {"operator.latency", "s", "display and transmission delay, on top of the reaction time"},
+           Range{0, 5});
+  v.number(p.wait_latency,
+           {"operator.wait_latency", "s", "from this latency on the operator moves and waits (Ferrell 1965)"},
            kPositive);
   v.number(p.move_time, {"operator.move_time", "s", "one move of move-and-wait"}, kPositive);
   v.number(p.v_max, {"operator.v_max", "m/s", "speed at full stick deflection"}, kPositive);
-  v.number(p.dead_zone, {"operator.dead_zone", "1", "the gamepad's dead zone, as a share of full deflection"}, Range{0, 0.9});
+  v.number(p.dead_zone, {"operator.dead_zone", "1", "the gamepad's dead zone, as a share of full deflection"},
+           Range{0, 0.9});
   v.number(p.sigma_tremor, {"operator.sigma_tremor", "1", "stick noise independent of the signal"}, kNonNegative);
   v.number(p.sigma_look, {"operator.sigma_look", "m", "noise of each look, per cycle"}, kNonNegative);
-  v.number(p.eta_margin, {"operator.eta_margin", "1", "per collision the margin's gain gamma <- gamma + eta_margin (margin_gain_max - gamma) (assumed, swept)"},
+  v.number(p.eta_margin,
+           {"operator.eta_margin", "1",
+            "per collision the margin's gain gamma <- gamma + eta_margin (margin_gain_max - gamma) (assumed, swept)"},
            kFraction);
-  v.number(p.margin_gain_max, {"operator.margin_gain_max", "1", "the most collisions raise the margin to, in multiples of k_margin sigma (assumed)"},
+  v.number(p.margin_gain_max,
+           {"operator.margin_gain_max", "1",
+            "the most collisions raise the margin to, in multiples of k_margin sigma (assumed)"},
            Range{1, 10});
-  v.number(p.backoff_time, {"operator.backoff_time", "s", "after a protective stop, the longest the operator backs away along the contact's normal"},
+  v.number(p.backoff_time,
+           {"operator.backoff_time", "s",
+            "after a protective stop, the longest the operator backs away along the contact's normal"},
            kNonNegative);
-  v.choice(p.told, {"operator.told", "", "whether the operator is told the robot assists: what the arbiter declares, or given (the same for every mode of a comparison); told none, it keeps rho = 0"},
+  v.choice(p.told,
+           {"operator.told", "",
+            "whether the operator is told the robot assists: what the arbiter declares, or given (the same for every "
+            "mode of a comparison); told none, it keeps rho = 0"},
            {"arbiter", "assists", "none"});
-  v.number(p.tol_grasp, {"operator.tol_grasp", "m", "lateral error the grasp tolerates, fingers across the narrow side"},
-           kPositive);
+  v.number(p.tol_grasp,
+           {"operator.tol_grasp", "m", "lateral error the grasp tolerates, fingers across the narrow side"}, kPositive);
   v.number(p.tol_fine, {"operator.tol_fine", "m", "the finest alignment the operator aims for"}, kPositive);
   v.number(p.tol_coarse, {"operator.tol_coarse", "m", "alignment for waypoints in free space"}, kPositive);
   v.number(p.approach_height, {"operator.approach_height", "m", "tcp above the object's centre before coming down"},
            kPositive);
-  v.number(p.grasp_offset, {"operator.grasp_offset", "m", "tcp above the object's centre when closing"}, Range{-0.05, 0.05});
+  v.number(p.grasp_offset, {"operator.grasp_offset", "m", "tcp above the object's centre when closing"},
+           Range{-0.05, 0.05});
   v.number(p.carry_height, {"operator.carry_height", "m", "tcp above the table while carrying"}, kPositive);
   v.number(p.release_height, {"operator.release_height", "m", "tcp above the bin's rim when opening"}, kPositive);
   v.number(p.close_time, {"operator.close_time", "s", "wait after pressing close"}, kNonNegative);
@@ -207,7 +231,7 @@ Vec3 OperatorModel::drop_point(const OperatorView& v) {
   Vec3 best = c;
   double best_free = -1;
   for (const Vec3& spot : {Vec3(c.x() - q.x(), c.y() - q.y(), 0), Vec3(c.x() + q.x(), c.y() - q.y(), 0),
-                          Vec3(c.x() - q.x(), c.y() + q.y(), 0), Vec3(c.x() + q.x(), c.y() + q.y(), 0)}) {
+                           Vec3(c.x() - q.x(), c.y() + q.y(), 0), Vec3(c.x() + q.x(), c.y() + q.y(), 0)}) {
     double free = 1e9;
     for (std::size_t k = 0; k < v.objects.size(); ++k) {
       if (static_cast<int>(k) == target_) continue;
@@ -239,8 +263,7 @@ void OperatorModel::to_stick(const Vec3& v, OperatorCommand& c) {
 void OperatorModel::retry_or_next(const OperatorView& view) {
   ++failures_;
   grip_ = false;
-  if (attempts_ >= p_.max_attempts)
-    next_object(view);
+  if (attempts_ >= p_.max_attempts) next_object(view);
   else {
     phase_ = Phase::Approach;
     phase_t0_ = view.t;
@@ -269,8 +292,7 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
   const Vec3 tcp = view.tcp + p_.sigma_look * Vec3(n01_(rng_), n01_(rng_), n01_(rng_));
   // The clearance as the operator judges it: off by the nearest solid's bias along n.
   const Vec3* b = nullptr;
-  if (view.clearance_object >= 0)
-    b = &bias_[static_cast<std::size_t>(view.clearance_object)];
+  if (view.clearance_object >= 0) b = &bias_[static_cast<std::size_t>(view.clearance_object)];
   else if (view.clearance_shape >= 0 && view.clearance_shape < static_cast<int>(static_bias_.size()))
     b = &static_bias_[static_cast<std::size_t>(view.clearance_shape)];
   c_perc_ = std::max(0.0, view.clearance - (b ? view.clearance_n.dot(*b) : 0.0) + p_.sigma_look * n01_(rng_));
@@ -323,7 +345,8 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
       // there it accepts the grasp's tolerance as its margin, as in the descent.
       const double near = e.head<2>().norm() < route_.side ? std::max(room, p_.tol_grasp) : room;
       v = velocity_to(tcp, route_to(view, tcp, goal, route_.depth, -1), near, n);
-      if (e.head<2>().norm() < grasp_tolerance(view) + capture && std::abs(e.z()) < p_.tol_coarse) enter(Phase::Descend);
+      if (e.head<2>().norm() < grasp_tolerance(view) + capture && std::abs(e.z()) < p_.tol_coarse)
+        enter(Phase::Descend);
       break;
     }
     case Phase::Descend: {
@@ -385,9 +408,7 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
         retry_or_next(view);
       }
       break;
-    case Phase::Done:
-      grip_ = false;
-      break;
+    case Phase::Done: grip_ = false; break;
     case Phase::Stopped:
       if (view.stopped) break;  // the robot holds
       if (backoff_t0_ < 0) backoff_t0_ = t;
@@ -401,7 +422,8 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
   }
 
   // Move-and-wait under a long latency: a move, then still until its result has come back.
-  const bool moving = phase_ == Phase::Approach || phase_ == Phase::Descend || phase_ == Phase::Lift || phase_ == Phase::Carry;
+  const bool moving =
+      phase_ == Phase::Approach || phase_ == Phase::Descend || phase_ == Phase::Lift || phase_ == Phase::Carry;
   if (moving && p_.latency >= p_.wait_latency) {
     if (t >= wait_end_) {
       move_end_ = t + p_.move_time;

@@ -63,40 +63,41 @@ namespace sa {
 struct OperatorParams {
   std::string profile = "expert";  // operator.profile: the defaults of the profile's keys
   // The profile's (grasp/operator_profile.hpp); these values are the expert's.
-  double delay = 0.25;          // s, reaction time
-  double sigma_lateral = 0.003; // m, per thing and trial, across the view
-  double sigma_depth = 0.010;   // m, per thing and trial, along the view
-  double sigma_motor = 0.08;    // signal-dependent stick noise, per unit deflection
-  double fitts_b = 0.35;        // s/bit
-  double tau = 0.3;             // s, steering law |v| <= W_eff / tau
-  double k_margin = 2.5;        // the margin kept, in perception spreads
-  double rho_0 = 0.2;           // reliance at the start
-  double eta = 0.1;             // reliance's learning rate per outcome
-  double p_noise = 0;           // per axis and cycle: a random deflection
-  double p_lag = 0;             // per cycle: the previous command again
+  double delay = 0.25;           // s, reaction time
+  double sigma_lateral = 0.003;  // m, per thing and trial, across the view
+  double sigma_depth = 0.010;    // m, per thing and trial, along the view
+  double sigma_motor = 0.08;     // signal-dependent stick noise, per unit deflection
+  double fitts_b = 0.35;         // s/bit
+  double tau = 0.3;              // s, steering law |v| <= W_eff / tau
+  double k_margin = 2.5;         // the margin kept, in perception spreads
+  double rho_0 = 0.2;            // reliance at the start
+  double eta = 0.1;              // reliance's learning rate per outcome
+  double p_noise = 0;            // per axis and cycle: a random deflection
+  double p_lag = 0;              // per cycle: the previous command again
   // The same for every profile.
-  double latency = 0;           // s, display and transmission delay
-  double wait_latency = 0.3;    // s: move-and-wait from this latency on (Ferrell 1965)
-  double move_time = 0.5;       // s, one move of move-and-wait
-  double v_max = 0.25;          // m/s at full stick deflection
-  double dead_zone = 0.1;       // fraction of full deflection
-  double sigma_tremor = 0.02;   // stick noise independent of the signal
-  double sigma_look = 0.002;    // m, per cycle: noise of each look
-  double eta_margin = 0.5;      // per collision: gamma <- gamma + eta_margin (margin_gain_max - gamma)
-  double margin_gain_max = 2;   // the most collisions raise the margin to, in multiples of k_margin sigma
-  double backoff_time = 1.0;    // s, the longest it backs away after a protective stop
-  std::string told = "arbiter"; // operator.told: whether it is told the robot assists: "arbiter" (what the arbiter declares), "assists", "none"
-  double tol_grasp = 0.01;      // m, lateral error the grasp tolerates, fingers across the narrow side
-  double tol_fine = 0.003;      // m, the finest alignment the operator aims for
-  double tol_coarse = 0.03;     // m, for waypoints in free space (above the bin, above an object)
+  double latency = 0;             // s, display and transmission delay
+  double wait_latency = 0.3;      // s: move-and-wait from this latency on (Ferrell 1965)
+  double move_time = 0.5;         // s, one move of move-and-wait
+  double v_max = 0.25;            // m/s at full stick deflection
+  double dead_zone = 0.1;         // fraction of full deflection
+  double sigma_tremor = 0.02;     // stick noise independent of the signal
+  double sigma_look = 0.002;      // m, per cycle: noise of each look
+  double eta_margin = 0.5;        // per collision: gamma <- gamma + eta_margin (margin_gain_max - gamma)
+  double margin_gain_max = 2;     // the most collisions raise the margin to, in multiples of k_margin sigma
+  double backoff_time = 1.0;      // s, the longest it backs away after a protective stop
+  std::string told = "arbiter";   // operator.told: whether it is told the robot assists: "arbiter" (what the arbiter
+                                  // declares), "assists", "none"
+  double tol_grasp = 0.01;        // m, lateral error the grasp tolerates, fingers across the narrow side
+  double tol_fine = 0.003;        // m, the finest alignment the operator aims for
+  double tol_coarse = 0.03;       // m, for waypoints in free space (above the bin, above an object)
   double approach_height = 0.14;  // m of the tcp above the object's centre before coming down
   double grasp_offset = 0.006;    // m of the tcp above the object's centre when closing
   double carry_height = 0.22;     // m of the tcp above the table while carrying
   double release_height = 0.08;   // m of the tcp above the bin's rim when opening: lowered in, not dropped
-  double close_time = 0.6;      // s the operator waits after pressing close
-  double open_time = 0.4;       // s after opening
-  double lift_check = 0.05;     // m of lift after which the operator checks the object came along
-  int max_attempts = 4;         // per object, then it is skipped
+  double close_time = 0.6;        // s the operator waits after pressing close
+  double open_time = 0.4;         // s after opening
+  double lift_check = 0.05;       // m of lift after which the operator checks the object came along
+  int max_attempts = 4;           // per object, then it is skipped
 };
 
 // operator.* (every field above, same names; the profile's keys default to the profile).
@@ -112,8 +113,8 @@ struct AssistanceMeasure {
 struct OperatorView {
   double t = 0;
   Vec3 tcp = Vec3::Zero();
-  std::vector<Vec3> objects;  // object centres
-  std::vector<char> placed;   // object rests in the bin
+  std::vector<Vec3> objects;     // object centres
+  std::vector<char> placed;      // object rests in the bin
   double tcp_yaw = 0;            // gripper yaw (closing direction), world z
   std::vector<Mat3> object_rot;  // object orientations
   // The robot's clearance to the nearest solid other than the operator's target and its support
@@ -123,16 +124,16 @@ struct OperatorView {
   double clearance = 1.0;
   Vec3 clearance_n = Vec3::UnitZ();
   int clearance_shape = -1, clearance_object = -1;
-  bool collision = false;  // a collision began in the last cycle
-  bool stopped = false;    // the robot holds in a protective stop
+  bool collision = false;          // a collision began in the last cycle
+  bool stopped = false;            // the robot holds in a protective stop
   Vec3 contact_n = Vec3::UnitZ();  // the last collision's normal, from the solid to the robot
 };
 
 // What the operator knows of the scene's solids for its route, and of its gripper.
 struct OperatorRoute {
   std::vector<RouteSolid> solids;  // static (grasp_scene.hpp route_solids)
-  double side = 0;   // m, the gripper's reach to the side of the tcp
-  double depth = 0;  // m, how far the open fingertips reach below the tcp
+  double side = 0;                 // m, the gripper's reach to the side of the tcp
+  double depth = 0;                // m, how far the open fingertips reach below the tcp
 };
 
 // Gamepad deflection per axis in [-1, 1], and the grip button (closed).
@@ -154,18 +155,18 @@ class OperatorModel {
   // delay + latency ago).
   OperatorCommand step(const OperatorView& view);
 
-  int target() const;           // object the operator is after, -1 when done
+  int target() const;  // object the operator is after, -1 when done
   Phase phase() const { return phase_; }
   static const char* phase_name(Phase p);
   int attempts() const { return attempts_total_; }
   int failures() const { return failures_; }
   bool done() const { return phase_ == Phase::Done; }
   double reliance() const { return rho_; }
-  double margin() const { return m_req_; }      // m_req of the last cycle, m
-  double margin_gain() const { return gamma_; }  // gamma: what its collisions raised the margin by
-  int stops() const { return stops_; }           // protective stops it went through
+  double margin() const { return m_req_; }                // m_req of the last cycle, m
+  double margin_gain() const { return gamma_; }           // gamma: what its collisions raised the margin by
+  int stops() const { return stops_; }                    // protective stops it went through
   double perceived_clearance() const { return c_perc_; }  // of the last cycle, m
-  int approaches() const { return approaches_; }  // close approaches that ended clear
+  int approaches() const { return approaches_; }          // close approaches that ended clear
   const Pilot& pilot() const { return pilot_; }
   const Vec3& object_bias(int k) const { return bias_[static_cast<std::size_t>(k)]; }  // how wrong it sees object k, m
 

@@ -16,12 +16,13 @@ namespace fs = std::filesystem;
 
 void write_text_atomic(const std::string& path, const std::string& text) {
   const fs::path p(path);
-  const fs::path tmp = p.parent_path() / (std::string(".") + p.filename().string() + ".tmp-" + std::to_string(getpid()));
+  const fs::path tmp =
+      p.parent_path() / (std::string(".") + p.filename().string() + ".tmp-" + std::to_string(getpid()));
   std::error_code ec;
   try {
     write_text(tmp.string(), text);
   } catch (const RuntimeError& e) {
-    fs::remove(tmp, ec);  // a full disk or a file size limit leaves no hidden leftover
+    fs::remove(tmp, ec);         // a full disk or a file size limit leaves no hidden leftover
     std::string msg = e.what();  // named by the user's path, not the hidden temporary one
     if (const auto at = msg.find(tmp.string()); at != std::string::npos) msg.replace(at, tmp.string().size(), path);
     throw RuntimeError(msg);

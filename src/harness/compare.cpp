@@ -181,7 +181,8 @@ SweepComparison compare_sweep(const std::string& name, const std::string& fresh,
         ++c.values_within;
       } else {
         ++c.values_differ;
-        if (c.differences.size() < 10) c.differences.push_back("run " + run + " " + col + ": " + rv + " (reference) vs " + nv);
+        if (c.differences.size() < 10)
+          c.differences.push_back("run " + run + " " + col + ": " + rv + " (reference) vs " + nv);
       }
     }
   }
@@ -227,12 +228,15 @@ std::string Comparison::markdown() const {
     out += line;
   }
   for (const auto& s : sweeps) {
-    for (std::size_t i = 0; i < s.missing.size() && i < 10; ++i) out += "- " + s.sweep + ": missing: " + s.missing[i] + "\n";
-    if (s.missing.size() > 10) out += "- " + s.sweep + ": missing: " + std::to_string(s.missing.size() - 10) + " more\n";
+    for (std::size_t i = 0; i < s.missing.size() && i < 10; ++i)
+      out += "- " + s.sweep + ": missing: " + s.missing[i] + "\n";
+    if (s.missing.size() > 10)
+      out += "- " + s.sweep + ": missing: " + std::to_string(s.missing.size() - 10) + " more\n";
     for (const auto& d : s.differences) out += "- " + s.sweep + ": " + d + "\n";
   }
-  out += matches() ? "\n**Verdict: the results match the reference** (values equal or within tolerance, nothing missing).\n"
-                   : "\n**Verdict: the results DIFFER from the reference** (see the table and the lines above).\n";
+  out += matches()
+             ? "\n**Verdict: the results match the reference** (values equal or within tolerance, nothing missing).\n"
+             : "\n**Verdict: the results DIFFER from the reference** (see the table and the lines above).\n";
   return out;
 }
 

@@ -35,7 +35,7 @@ struct SweepComparison {
 
 struct Comparison {
   std::vector<SweepComparison> sweeps;
-  bool matches() const;  // every compared value equal or within tolerance, nothing missing on either side
+  bool matches() const;          // every compared value equal or within tolerance, nothing missing on either side
   std::string markdown() const;  // a table and the verdict
 };
 

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 namespace {
 
 void copy_dir_atomic(const fs::path& from, const fs::path& to) {
-  const fs::path tmp = to.parent_path() / (std::string(".") + to.filename().string() + ".merge-" + std::to_string(getpid()));
+  const fs::path tmp =
+      to.parent_path() / (std::string(".") + to.filename().string() + ".merge-" + std::to_string(getpid()));
   std::error_code ec;
   fs::remove_all(tmp, ec);
   fs::copy(from, tmp, fs::copy_options::recursive, ec);
@@ -47,8 +48,7 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
     if (!info) throw InputError("merge: '" + d + "' is not a sweep output directory (no sweep.json)");
     if (fs::weakly_canonical(d, ec) == out_abs)
       throw InputError("merge: --out '" + out + "' is also an input; merge into a new directory");
-    if (first.is_null())
-      first = *info;
+    if (first.is_null()) first = *info;
     else if (info->value("hash", "") != first.value("hash", ""))
       throw InputError("merge: '" + d + "' comes from a different sweep (" + info->value("sweep", "?") + ", hash " +
                        info->value("hash", "?") + ") than '" + inputs.front() + "' (" + first.value("sweep", "?") +

@@ -10,8 +10,8 @@
 namespace sa {
 
 struct MergeOutcome {
-  int total = 0;     // runs in the sweep
-  int merged = 0;    // finished runs in out
+  int total = 0;                     // runs in the sweep
+  int merged = 0;                    // finished runs in out
   std::vector<std::string> missing;  // ids of runs finished in no input
   std::string sweep_file;
 };

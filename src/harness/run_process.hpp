@@ -15,14 +15,14 @@
 namespace sa {
 
 struct ChildExit {
-  int code = -1;     // exit status, or -1 if killed by a signal
-  int signal = 0;    // the signal that ended it, or 0
+  int code = -1;   // exit status, or -1 if killed by a signal
+  int signal = 0;  // the signal that ended it, or 0
   double wall_s = 0;
 };
 
-// Starts this same executable (/proc/self/exe; argv[0] is only its name) with stdout and stderr into log_path, in its own process group (so a terminal's
-// Ctrl-C reaches only the sweep, which then stops its children), dying with the parent
-// (PR_SET_PDEATHSIG). Throws RuntimeError if it cannot be started.
+// Starts this same executable (/proc/self/exe; argv[0] is only its name) with stdout and stderr into log_path, in its
+// own process group (so a terminal's Ctrl-C reaches only the sweep, which then stops its children), dying with the
+// parent (PR_SET_PDEATHSIG). Throws RuntimeError if it cannot be started.
 pid_t child_start(const std::vector<std::string>& argv, const std::string& log_path);
 
 // Runs the child as child_start does, with its stdout and stderr read into `output`, and waits

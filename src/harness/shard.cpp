@@ -23,7 +23,8 @@ Shard shard_parse(const std::string& text) {
   const int i = slash == std::string::npos ? -1 : parse_count(text.substr(0, slash));
   const int n = slash == std::string::npos ? -1 : parse_count(text.substr(slash + 1));
   if (i < 1 || n < 1 || i > n)
-    throw InputError("--shard '" + text + "': expected I/N with integers 1 <= I <= N, e.g. --shard 1/4 for the first of 4 slices");
+    throw InputError("--shard '" + text +
+                     "': expected I/N with integers 1 <= I <= N, e.g. --shard 1/4 for the first of 4 slices");
   return Shard{i, n};
 }
 

@@ -1,6 +1,5 @@
 #include "harness/sweep_dir.hpp"
 
-
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -52,7 +51,8 @@ std::optional<nlohmann::json> read_json(const std::string& path, const std::stri
 enum class Field { String, Count, Number, Bool, Params };
 
 // InputError naming the file and the field unless j (an object) has each field with its type.
-void need(const nlohmann::json& j, const std::string& path, std::initializer_list<std::pair<const char*, Field>> fields) {
+void need(const nlohmann::json& j, const std::string& path,
+          std::initializer_list<std::pair<const char*, Field>> fields) {
   if (!j.is_object()) throw InputError("'" + path + "': expected a JSON object, got " + j.type_name());
   for (const auto& [name, type] : fields) {
     if (!j.contains(name)) throw InputError("'" + path + "': field '" + name + "' is missing");
@@ -61,7 +61,9 @@ void need(const nlohmann::json& j, const std::string& path, std::initializer_lis
     const char* want = "";
     switch (type) {
       case Field::String: ok = v.is_string(), want = "a string"; break;
-      case Field::Count: ok = v.is_number_integer() && v.get<std::int64_t>() >= 0, want = "a non-negative integer"; break;
+      case Field::Count:
+        ok = v.is_number_integer() && v.get<std::int64_t>() >= 0, want = "a non-negative integer";
+        break;
       case Field::Number: ok = v.is_number(), want = "a number"; break;
       case Field::Bool: ok = v.is_boolean(), want = "true or false"; break;
       case Field::Params:
@@ -71,7 +73,8 @@ void need(const nlohmann::json& j, const std::string& path, std::initializer_lis
         want = "a list of [key, value, shown value] strings";
         break;
     }
-    if (!ok) throw InputError("'" + path + "': field '" + name + "': expected " + want + ", got " + v.dump().substr(0, 60));
+    if (!ok)
+      throw InputError("'" + path + "': field '" + name + "': expected " + want + ", got " + v.dump().substr(0, 60));
   }
 }
 
@@ -80,12 +83,19 @@ std::optional<nlohmann::json> record_read(const std::string& path) {
   auto rec = read_json(path, "a sweep's run record");
   if (!rec) return rec;
   need(*rec, path,
-       {{"index", Field::Count}, {"id", Field::String}, {"key", Field::String}, {"status", Field::String},
-        {"params", Field::Params}, {"seed", Field::Count}, {"wall_s", Field::Number}, {"error", Field::String},
+       {{"index", Field::Count},
+        {"id", Field::String},
+        {"key", Field::String},
+        {"status", Field::String},
+        {"params", Field::Params},
+        {"seed", Field::Count},
+        {"wall_s", Field::Number},
+        {"error", Field::String},
         {"host", Field::String}});
   const std::string stem = fs::path(path).stem().string();
   const auto nz = stem.find_first_not_of('0');
-  if ((*rec)["id"] != stem || (nz == std::string::npos ? "0" : stem.substr(nz)) != std::to_string((*rec)["index"].get<std::int64_t>()))
+  if ((*rec)["id"] != stem ||
+      (nz == std::string::npos ? "0" : stem.substr(nz)) != std::to_string((*rec)["index"].get<std::int64_t>()))
     throw InputError("'" + path + "': fields 'id' " + (*rec)["id"].dump() + " and 'index' " + (*rec)["index"].dump() +
                      " are not those of the file's run " + stem);
   return rec;
@@ -113,8 +123,9 @@ bool dir_empty(const std::string& dir) {
 std::string foreign_entry(const std::string& dir) {
   std::error_code ec;
   const auto hidden_tmp = [](const std::string& n) {
-    return n.size() > 1 && n[0] == '.' && (n.find(".tmp-") != std::string::npos || n.find(".partial-") != std::string::npos ||
-                                           n.find(".old-") != std::string::npos);
+    return n.size() > 1 && n[0] == '.' &&
+           (n.find(".tmp-") != std::string::npos || n.find(".partial-") != std::string::npos ||
+            n.find(".old-") != std::string::npos);
   };
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     std::string n = e.path().filename().string();
@@ -142,13 +153,16 @@ void check_records(const std::string& dir, const SweepFile& s, const std::vector
   for (const auto& path : record_files(dir)) {
     const auto rec = record_read(path);
     const auto index = (*rec)["index"].get<std::int64_t>();
-    if (index < static_cast<std::int64_t>(runs.size()) && (*rec)["key"] == runs[static_cast<std::size_t>(index)].key) continue;
-    throw InputError("--out '" + dir + "' holds runs of a different sweep: '" + path + "' has key " +
-                     (*rec)["key"].get<std::string>() + ", not that of run " + (*rec)["id"].get<std::string>() + " of " +
-                     s.path + (s.quick ? " --quick" : "") +
-                     (index < static_cast<std::int64_t>(runs.size()) ? " (" + runs[static_cast<std::size_t>(index)].key + ")" : " (which has " + std::to_string(runs.size()) + " runs)") +
-                     ". Results of two sweep definitions are never mixed: pass another --out, or --fresh to discard the "
-                     "old results");
+    if (index < static_cast<std::int64_t>(runs.size()) && (*rec)["key"] == runs[static_cast<std::size_t>(index)].key)
+      continue;
+    throw InputError(
+        "--out '" + dir + "' holds runs of a different sweep: '" + path + "' has key " +
+        (*rec)["key"].get<std::string>() + ", not that of run " + (*rec)["id"].get<std::string>() + " of " + s.path +
+        (s.quick ? " --quick" : "") +
+        (index < static_cast<std::int64_t>(runs.size()) ? " (" + runs[static_cast<std::size_t>(index)].key + ")"
+                                                        : " (which has " + std::to_string(runs.size()) + " runs)") +
+        ". Results of two sweep definitions are never mixed: pass another --out, or --fresh to discard the "
+        "old results");
   }
 }
 
@@ -159,7 +173,8 @@ DirLock lock_dir(const std::string& dir) {
     const int err = errno;
     close(fd);
     if (err == EWOULDBLOCK)
-      throw InputError("--out '" + dir + "' is in use: another sabench sweep or merge is writing into it (it holds "
+      throw InputError("--out '" + dir +
+                       "' is in use: another sabench sweep or merge is writing into it (it holds "
                        "the directory's lock); wait for it to end, or give another --out");
     throw RuntimeError("--out '" + dir + "': cannot lock: " + std::strerror(err));
   }
@@ -204,8 +219,12 @@ std::optional<nlohmann::json> sweep_dir_info(const std::string& dir) {
   auto j = read_json(path, "a sweep's sweep.json");
   if (j)
     need(*j, path,
-         {{"sweep", Field::String}, {"file", Field::String}, {"experiment", Field::String}, {"hash", Field::String},
-          {"runs", Field::Count}, {"quick", Field::Bool}});
+         {{"sweep", Field::String},
+          {"file", Field::String},
+          {"experiment", Field::String},
+          {"hash", Field::String},
+          {"runs", Field::Count},
+          {"quick", Field::Bool}});
   return j;
 }
 
@@ -214,9 +233,9 @@ void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vect
   if (auto info = sweep_dir_info(dir)) {
     if (fresh) return;
     if ((*info)["hash"] != s.hash)
-      throw InputError("--out '" + dir + "' holds the results of a different sweep (" + (*info)["sweep"].get<std::string>() +
-                       ", hash " + (*info)["hash"].get<std::string>() + "); " + s.path + (s.quick ? " --quick" : "") +
-                       " now has hash " + s.hash +
+      throw InputError("--out '" + dir + "' holds the results of a different sweep (" +
+                       (*info)["sweep"].get<std::string>() + ", hash " + (*info)["hash"].get<std::string>() + "); " +
+                       s.path + (s.quick ? " --quick" : "") + " now has hash " + s.hash +
                        ". Results of two sweep definitions are never mixed: pass another --out, or --fresh to discard "
                        "the old results");
     check_records(dir, s, runs);
@@ -226,11 +245,13 @@ void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vect
   // continued) run records of this sweep.
   const std::string f = foreign_entry(dir);
   if (!f.empty())
-    throw InputError("--out '" + dir + "' is not empty and is not a sabench sweep directory (no sweep.json; it holds '" + f +
+    throw InputError("--out '" + dir +
+                     "' is not empty and is not a sabench sweep directory (no sweep.json; it holds '" + f +
                      "'): sabench writes a sweep into a new or empty directory, or continues its own");
   if (fresh) return;
   if (record_files(dir).empty())
-    throw InputError("--out '" + dir + "' has no sweep.json and no run records: nothing shows which sweep it belongs "
+    throw InputError("--out '" + dir +
+                     "' has no sweep.json and no run records: nothing shows which sweep it belongs "
                      "to; give a new or empty directory, or --fresh to discard what is there");
   check_records(dir, s, runs);
 }
@@ -253,9 +274,14 @@ void sweep_dir_open(const std::string& dir, const SweepFile& s, const std::vecto
   }
   make_layout(dir);  // also after logs/ or runs/ were deleted by hand
   if (!sweep_dir_info(dir)) {
-    const nlohmann::json j = {{"sweep", s.name},     {"file", s.path},     {"quick", s.quick},
-                              {"experiment", s.experiment}, {"hash", s.hash}, {"runs", runs.size()},
-                              {"description", s.description}, {"text", read_text(s.path)}};
+    const nlohmann::json j = {{"sweep", s.name},
+                              {"file", s.path},
+                              {"quick", s.quick},
+                              {"experiment", s.experiment},
+                              {"hash", s.hash},
+                              {"runs", runs.size()},
+                              {"description", s.description},
+                              {"text", read_text(s.path)}};
     write_text_atomic(dir + "/sweep.json", j.dump(2) + "\n");
   }
   // A sweep killed with SIGKILL cannot discard its children's work: they die (PR_SET_PDEATHSIG)
@@ -269,7 +295,8 @@ DirLock sweep_dir_open_merge(const std::string& dir, const nlohmann::json& info)
     if (!output_dir_exists(dir, /*follow_link=*/true) || dir_empty(dir)) return;
     const auto existing = sweep_dir_info(dir);
     if (!existing)
-      throw InputError("merge: --out '" + dir + "' is not empty and is not a sweep directory (no sweep.json): merge "
+      throw InputError("merge: --out '" + dir +
+                       "' is not empty and is not a sweep directory (no sweep.json): merge "
                        "into a new or empty directory");
     if ((*existing)["hash"] != info["hash"])
       throw InputError("merge: --out '" + dir + "' holds the results of a different sweep (hash " +
@@ -316,7 +343,9 @@ std::vector<nlohmann::json> run_records(const std::string& dir) {
     if ((*rec)["status"] != "failed" && !fs::is_regular_file(rd / "metrics.json")) continue;
     out.push_back(std::move(*rec));
   }
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a["index"].template get<int>() < b["index"].template get<int>(); });
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return a["index"].template get<int>() < b["index"].template get<int>();
+  });
   return out;
 }
 

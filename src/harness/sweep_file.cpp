@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kTopKeys{"experiment", "description", "config", "seed",  "repetitions", "seeds",
-                                        "jobs",       "max_runs",    "base",   "grid",  "cases",       "quick"};
+const std::vector<std::string> kTopKeys{"experiment", "description", "config", "seed", "repetitions", "seeds",
+                                        "jobs",       "max_runs",    "base",   "grid", "cases",       "quick"};
 
 class Parser {
  public:
@@ -63,7 +63,8 @@ class Parser {
     leaves_into(t, prefix, f, seen);
   }
   void leaves_into(const toml::table& t, const std::string& prefix,
-                   const std::function<void(const std::string&, const toml::node&)>& f, std::set<std::string>& seen) const {
+                   const std::function<void(const std::string&, const toml::node&)>& f,
+                   std::set<std::string>& seen) const {
     for (const auto& [k, v] : t) {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (const auto* sub = v.as_table()) {
@@ -93,8 +94,9 @@ class Parser {
     if (!n->is_integer()) fail(n, key, "expected an integer >= " + std::to_string(lo));
     const std::int64_t v = **n->as_integer();
     if (v < lo || v > hi)
-      fail(n, key, "value " + std::to_string(v) + " is out of range: expected an integer from " + std::to_string(lo) +
-                       " to " + std::to_string(hi));
+      fail(n, key,
+           "value " + std::to_string(v) + " is out of range: expected an integer from " + std::to_string(lo) + " to " +
+               std::to_string(hi));
     return v;
   }
 
@@ -115,10 +117,8 @@ class Parser {
 void merge_into(toml::table& dst, const toml::table& src) {
   for (const auto& [k, v] : src) {
     toml::node* d = dst.get(k.str());
-    if (d && d->is_table() && v.is_table())
-      merge_into(*d->as_table(), *v.as_table());
-    else
-      dst.insert_or_assign(k, v);
+    if (d && d->is_table() && v.is_table()) merge_into(*d->as_table(), *v.as_table());
+    else dst.insert_or_assign(k, v);
   }
 }
 
@@ -126,15 +126,17 @@ void check_top_keys(const Parser& p, const toml::table& t, const std::string& pr
   for (const auto& [k, v] : t) {
     const std::string key(k.str());
     if (key == "trials")  // before run.trials, grasping's trials were a sweep key
-      p.fail(&v, prefix + key, "renamed: the trials of a run are the config key run.trials, one key for every experiment: "
-                               "put \"run.trials\" = N into [base] (or [grid], [[cases]])");
+      p.fail(&v, prefix + key,
+             "renamed: the trials of a run are the config key run.trials, one key for every experiment: "
+             "put \"run.trials\" = N into [base] (or [grid], [[cases]])");
     const bool known = std::find(kTopKeys.begin(), kTopKeys.end(), key) != kTopKeys.end();
     if (!known || (in_quick && (key == "quick" || key == "description"))) {
       std::string list;
       for (const auto& s : kTopKeys)
         if (!in_quick || (s != "quick" && s != "description")) list += (list.empty() ? "" : ", ") + s;
-      p.fail(&v, prefix + key, "unknown key; a sweep file has: " + list +
-                                   " (config keys of the experiment go into [base], [grid] or [[cases]])");
+      p.fail(&v, prefix + key,
+             "unknown key; a sweep file has: " + list +
+                 " (config keys of the experiment go into [base], [grid] or [[cases]])");
     }
   }
 }
@@ -142,7 +144,8 @@ void check_top_keys(const Parser& p, const toml::table& t, const std::string& pr
 }  // namespace
 
 std::string value_display(const std::string& t) {
-  if (t.size() >= 2 && (t.front() == '"' || t.front() == '\'') && t.back() == t.front()) return t.substr(1, t.size() - 2);
+  if (t.size() >= 2 && (t.front() == '"' || t.front() == '\'') && t.back() == t.front())
+    return t.substr(1, t.size() - 2);
   return t;
 }
 
@@ -150,15 +153,16 @@ namespace {
 
 toml::table sweep_toml(const std::string& path) {
   if (const std::string kind = path_kind(path, /*follow=*/true); kind != "a regular file")
-    throw InputError("sweep file '" + path + "': " + (kind == "nothing" ? "no such file" : "is " + kind + ", not a file") +
+    throw InputError("sweep file '" + path +
+                     "': " + (kind == "nothing" ? "no such file" : "is " + kind + ", not a file") +
                      ": expected a sweep file (TOML), e.g. bench/fig6.toml");
   const std::string text = read_text(path);
   toml_refuse_unsafe(text, path);
   try {
     return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                     std::string(e.description()));
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) +
+                     ": TOML syntax error: " + std::string(e.description()));
   }
 }
 
@@ -169,10 +173,12 @@ std::vector<std::uint64_t> sweep_seeds(const Parser& p, const toml::table& root)
     if (root.get("seed") || root.get("repetitions"))
       p.fail(n, "seeds", "give either seeds = [...] or seed/repetitions, not both");
     const toml::array* a = n->as_array();
-    if (!a || a->empty()) p.fail(n, "seeds", "expected a non-empty list of non-negative integers, e.g. seeds = [1, 2, 3]");
+    if (!a || a->empty())
+      p.fail(n, "seeds", "expected a non-empty list of non-negative integers, e.g. seeds = [1, 2, 3]");
     std::set<std::uint64_t> seen;
     for (const auto& e : *a) {
-      if (!e.is_integer() || **e.as_integer() < 0) p.fail(n, "seeds", "expected non-negative integers, got " + Parser::text(e));
+      if (!e.is_integer() || **e.as_integer() < 0)
+        p.fail(n, "seeds", "expected non-negative integers, got " + Parser::text(e));
       const auto v = static_cast<std::uint64_t>(**e.as_integer());
       if (!seen.insert(v).second) p.fail(n, "seeds", "seed " + std::to_string(v) + " is listed twice");
       seeds.push_back(v);
@@ -191,7 +197,8 @@ std::vector<GridAxis> sweep_grid(const Parser& p, const toml::table& root) {
   if (!n) return grid;
   const toml::table* t = n->as_table();
   if (!t) p.fail(n, "grid", "expected a table of lists, e.g. [grid] followed by mode = [\"direct\", \"modulation\"]");
-  if (t->empty()) p.fail(n, "grid", "the grid is empty: give at least one key with a list of values, or leave [grid] out");
+  if (t->empty())
+    p.fail(n, "grid", "the grid is empty: give at least one key with a list of values, or leave [grid] out");
   p.leaves(*t, "", [&](const std::string& key, const toml::node& v) {
     const toml::array* a = v.as_array();
     if (!a) p.fail(&v, "grid." + key, "expected a list of values, e.g. [" + Parser::text(v) + "]");
@@ -209,7 +216,8 @@ std::vector<GridAxis> sweep_grid(const Parser& p, const toml::table& root) {
   return grid;
 }
 
-std::vector<std::vector<Assignment>> sweep_cases(const Parser& p, const toml::table& root, const std::vector<GridAxis>& grid) {
+std::vector<std::vector<Assignment>> sweep_cases(const Parser& p, const toml::table& root,
+                                                 const std::vector<GridAxis>& grid) {
   std::vector<std::vector<Assignment>> cases;
   if (const toml::node* n = root.get("cases")) {
     const toml::array* a = n->as_array();

@@ -21,8 +21,8 @@
 //   base = { "operator.points" = 60 }
 //
 // Runs are cases x grid x seeds in that nesting order (grid keys in alphabetical order, as TOML
-// tables keep them; the last varies fastest, then the seed); a run's configuration is the config file, then [base], then its case, then its
-// grid values. Every error names the file, the line and the key.
+// tables keep them; the last varies fastest, then the seed); a run's configuration is the config file, then [base],
+// then its case, then its grid values. Every error names the file, the line and the key.
 //
 // The number of runs (cases x the product of the grid's list sizes x seeds) is capped by max_runs
 // (default kDefaultMaxRuns, at most kMaxMaxRuns): a larger sweep is refused when the file is
@@ -48,18 +48,18 @@ struct GridAxis {
 };
 
 struct SweepFile {
-  std::string path;         // as given
-  std::string name;         // file stem: the default output is results/NAME
+  std::string path;  // as given
+  std::string name;  // file stem: the default output is results/NAME
   std::string description;
-  std::string experiment;   // a registered experiment (episode/experiment.hpp)
-  std::string config;       // base config file (resolved path) or ""
+  std::string experiment;  // a registered experiment (episode/experiment.hpp)
+  std::string config;      // base config file (resolved path) or ""
   std::vector<Assignment> base;
   std::vector<GridAxis> grid;
   std::vector<std::vector<Assignment>> cases;  // at least one (possibly empty) case
   std::vector<std::uint64_t> seeds;            // at least one
-  int jobs = 0;             // default worker count; 0 = the number of cores
-  bool quick = false;       // the [quick] overrides were applied
-  std::string hash;         // of everything that defines the runs (not description, jobs)
+  int jobs = 0;                                // default worker count; 0 = the number of cores
+  bool quick = false;                          // the [quick] overrides were applied
+  std::string hash;                            // of everything that defines the runs (not description, jobs)
 };
 
 // Parses and checks the file; with quick, applies its [quick] table first. Throws InputError.

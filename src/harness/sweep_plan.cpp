@@ -80,7 +80,9 @@ std::string shell_line(const std::vector<std::string>& argv) {
   std::string out;
   for (const auto& a : argv) {
     bool plain = !a.empty();
-    for (char c : a) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || std::string("_-./=:,+").find(c) != std::string::npos);
+    for (char c : a)
+      plain = plain &&
+              (std::isalnum(static_cast<unsigned char>(c)) || std::string("_-./=:,+").find(c) != std::string::npos);
     if (!out.empty()) out += ' ';
     if (plain) {
       out += a;

@@ -14,7 +14,7 @@ struct RunSpec {
   std::string id;                  // zero-padded index: the run's directory name under runs/
   std::vector<Assignment> params;  // what this run varies (its case, then its grid values)
   std::uint64_t seed = 1;
-  std::string key;                 // hash of everything that defines the run
+  std::string key;  // hash of everything that defines the run
 };
 
 std::vector<RunSpec> sweep_runs(const SweepFile& s);

@@ -1,6 +1,5 @@
 #include "harness/sweep_results.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -23,14 +22,13 @@ bool skipped_metric(const std::string& key) {
 }
 
 // Scalar leaves of metrics.json with dotted names; arrays (per-trial lists) are left out.
-void flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std::pair<std::string, nlohmann::json>>& out) {
+void flatten(const nlohmann::json& j, const std::string& prefix,
+             std::vector<std::pair<std::string, nlohmann::json>>& out) {
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
     if (prefix.empty() && skipped_metric(it.key())) continue;
-    if (it->is_object())
-      flatten(*it, key, out);
-    else if (!it->is_array())
-      out.emplace_back(key, *it);
+    if (it->is_object()) flatten(*it, key, out);
+    else if (!it->is_array()) out.emplace_back(key, *it);
   }
 }
 
@@ -173,14 +171,12 @@ nlohmann::json group_stats(const Groups& groups, const std::vector<std::string>&
         stats[c] = {{"mean", v[0]}, {"n", 1}};
         continue;
       }
-      stats[c] = {{"mean", stats_mean(v)},
-                  {"median", stats_median(v)},
-                  {"std", stats_std(v)},
-                  {"min", *std::min_element(v.begin(), v.end())},
-                  {"max", stats_max(v)},
-                  {"n", v.size()}};
+      stats[c] = {{"mean", stats_mean(v)}, {"median", stats_median(v)},
+                  {"std", stats_std(v)},   {"min", *std::min_element(v.begin(), v.end())},
+                  {"max", stats_max(v)},   {"n", v.size()}};
     }
-    jg.push_back({{"params", params}, {"runs", members.size()}, {"finished", n_ok}, {"seeds", seeds}, {"metrics", stats}});
+    jg.push_back(
+        {{"params", params}, {"runs", members.size()}, {"finished", n_ok}, {"seeds", seeds}, {"metrics", stats}});
   }
   return jg;
 }
@@ -191,7 +187,8 @@ nlohmann::json machine_contexts(const RunsTable& t) {
   for (const auto& row : t.rows) {
     nlohmann::json c = row.rec->value("context", nlohmann::json::object());
     for (const char* k : {"date", "load_avg"}) c.erase(k);  // per run, in runs_timing.csv
-    auto it = std::find_if(contexts.begin(), contexts.end(), [&](const nlohmann::json& e) { return e["machine"] == c; });
+    auto it =
+        std::find_if(contexts.begin(), contexts.end(), [&](const nlohmann::json& e) { return e["machine"] == c; });
     if (it == contexts.end()) contexts.push_back({{"machine", c}, {"runs", nlohmann::json::array()}});
     it = std::find_if(contexts.begin(), contexts.end(), [&](const nlohmann::json& e) { return e["machine"] == c; });
     (*it)["runs"].push_back(row.rec->at("id"));
@@ -215,12 +212,15 @@ void sweep_results_write(const std::string& dir) {
     failed += st == "failed";
     stopped += st == "stopped";
   }
-  const nlohmann::json identity = {
-      {"sweep", info ? info->value("sweep", "") : ""},
-      {"quick", info ? info->value("quick", false) : false},
-      {"hash", info ? info->value("hash", "") : ""},
-      {"experiment", info ? info->value("experiment", "") : ""},
-      {"runs", {{"total", info ? info->value("runs", 0) : 0}, {"finished", finished}, {"stopped", stopped}, {"failed", failed}}}};
+  const nlohmann::json identity = {{"sweep", info ? info->value("sweep", "") : ""},
+                                   {"quick", info ? info->value("quick", false) : false},
+                                   {"hash", info ? info->value("hash", "") : ""},
+                                   {"experiment", info ? info->value("experiment", "") : ""},
+                                   {"runs",
+                                    {{"total", info ? info->value("runs", 0) : 0},
+                                     {"finished", finished},
+                                     {"stopped", stopped},
+                                     {"failed", failed}}}};
   const Groups groups = run_groups(t);
   nlohmann::json summary = identity;
   summary["groups"] = group_stats(groups, t.value_cols);

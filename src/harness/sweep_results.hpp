@@ -16,5 +16,4 @@ namespace sa {
 
 void sweep_results_write(const std::string& dir);
 
-
 }  // namespace sa

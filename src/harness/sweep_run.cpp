@@ -51,7 +51,7 @@ class SignalScope {
 
  private:
   static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
-  struct sigaction old_[3] {};
+  struct sigaction old_[3]{};
 };
 
 // The line that says why a run failed: sabench's own error line if there is one, else the last.
@@ -146,7 +146,8 @@ void sweep_check(const SweepFile& s, const SweepOptions& o) {
     const std::string what = "run " + r.id + (params.empty() ? "" : " (" + params + ")");
     const ChildExit& e = result[i].exit;
     if (e.code == kExitUsage)
-      throw InputError(what + " refused its configuration, nothing was run or written: " + child_error(result[i].output));
+      throw InputError(what +
+                       " refused its configuration, nothing was run or written: " + child_error(result[i].output));
     throw RuntimeError(what + ": its configuration check " +
                        (e.signal ? "was killed by signal " + std::to_string(e.signal) + " (" + strsignal(e.signal) + ")"
                                  : "failed (exit status " + std::to_string(e.code) + ")") +
@@ -180,22 +181,27 @@ std::vector<const RunSpec*> pending_runs(const std::vector<RunSpec>& runs, const
   for (const auto& r : runs) {
     if (!o.shard.has(r.index)) continue;
     ++out.in_shard;
-    if (run_finished(o.out, r))
-      ++out.skipped;
-    else
-      pending.push_back(&r);
+    if (run_finished(o.out, r)) ++out.skipped;
+    else pending.push_back(&r);
   }
   return pending;
 }
 
 // The sweep's record of a run that ended with e (its status: ok, stopped or failed).
-nlohmann::json run_record(const SweepPool& w, const RunSpec& r, const std::vector<std::string>& argv, const ChildExit& e,
-                          bool has_metrics) {
+nlohmann::json run_record(const SweepPool& w, const RunSpec& r, const std::vector<std::string>& argv,
+                          const ChildExit& e, bool has_metrics) {
   nlohmann::json params = nlohmann::json::array();
   for (const auto& a : r.params) params.push_back({a.key, a.value, value_display(a.value)});
-  nlohmann::json rec = {{"index", r.index}, {"id", r.id},     {"key", r.key},         {"params", params},
-                        {"seed", r.seed},   {"exit_code", e.code}, {"signal", e.signal}, {"wall_s", e.wall_s},
-                        {"host", w.host},   {"command", shell_line(argv)},
+  nlohmann::json rec = {{"index", r.index},
+                        {"id", r.id},
+                        {"key", r.key},
+                        {"params", params},
+                        {"seed", r.seed},
+                        {"exit_code", e.code},
+                        {"signal", e.signal},
+                        {"wall_s", e.wall_s},
+                        {"host", w.host},
+                        {"command", shell_line(argv)},
                         // Where and when this run's timings were measured: kept with the run, so a
                         // resumed or merged sweep never claims another machine for them.
                         {"context", machine_context()}};

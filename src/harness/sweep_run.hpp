@@ -11,8 +11,8 @@
 namespace sa {
 
 struct SweepOptions {
-  int jobs = 0;        // 0: the sweep file's jobs, else the number of cores
-  int max_jobs = 0;    // > 0: at most this many, whatever the above says (a batch job's CPUs)
+  int jobs = 0;      // 0: the sweep file's jobs, else the number of cores
+  int max_jobs = 0;  // > 0: at most this many, whatever the above says (a batch job's CPUs)
   Shard shard;
   std::string out;     // required
   bool fresh = false;  // discard earlier results in out first
@@ -22,14 +22,14 @@ struct SweepOptions {
 };
 
 struct SweepOutcome {
-  int total = 0;       // runs in the sweep
-  int in_shard = 0;    // runs of this shard
-  int skipped = 0;     // already finished before this invocation
-  int ran = 0;         // finished by this invocation
-  int stopped = 0;     // of those, experiments that stopped early (e.g. simulation fault)
-  int failed = 0;      // runs without a result (crash, exit status, runtime error)
-  int discarded = 0;   // runs in progress when a signal came
-  int signal = 0;      // SIGINT, SIGTERM or SIGHUP if interrupted
+  int total = 0;            // runs in the sweep
+  int in_shard = 0;         // runs of this shard
+  int skipped = 0;          // already finished before this invocation
+  int ran = 0;              // finished by this invocation
+  int stopped = 0;          // of those, experiments that stopped early (e.g. simulation fault)
+  int failed = 0;           // runs without a result (crash, exit status, runtime error)
+  int discarded = 0;        // runs in progress when a signal came
+  int signal = 0;           // SIGINT, SIGTERM or SIGHUP if interrupted
   std::string usage_error;  // a run rejected its configuration (exit 2): the sweep stopped
   double wall_s = 0;
 };

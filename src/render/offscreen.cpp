@@ -43,8 +43,9 @@ void gl_probe() {
   const char* driver = std::getenv("GALLIUM_DRIVER");
   const std::string env = driver ? std::string(" (GALLIUM_DRIVER='") + driver + "')" : "";
   if (WIFSIGNALED(status))
-    throw RuntimeError("OSMesa cannot create an OpenGL context: it crashed (" + std::string(strsignal(WTERMSIG(status))) +
-                       ") while trying" + env + "; check Mesa's software drivers (libgl1-mesa-dri)");
+    throw RuntimeError("OSMesa cannot create an OpenGL context: it crashed (" +
+                       std::string(strsignal(WTERMSIG(status))) + ") while trying" + env +
+                       "; check Mesa's software drivers (libgl1-mesa-dri)");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw RuntimeError("OSMesa cannot create an OpenGL context" + env);
   ok = true;
@@ -56,13 +57,12 @@ void offscreen_check(const mjModel* m, int width, int height, const std::string&
   const int max_w = m->vis.global.offwidth, max_h = m->vis.global.offheight;
   if (width <= 0 || height <= 0 || width > max_w || height > max_h)
     throw InputError("render size " + std::to_string(width) + "x" + std::to_string(height) +
-                     " is outside the scene's off-screen buffer 1.." + std::to_string(max_w) +
-                     " x 1.." + std::to_string(max_h) +
-                     "; raise <visual><global offwidth offheight> in the scene file");
+                     " is outside the scene's off-screen buffer 1.." + std::to_string(max_w) + " x 1.." +
+                     std::to_string(max_h) + "; raise <visual><global offwidth offheight> in the scene file");
   if (!camera.empty() && mj_name2id(m, mjOBJ_CAMERA, camera.c_str()) < 0) {
     const std::vector<std::string> names = scene_cameras(m);
-    throw InputError("scene has no camera named '" + camera + "'" + did_you_mean(camera, names) + "; its cameras: " +
-                     (names.empty() ? std::string("none") : join(names)));
+    throw InputError("scene has no camera named '" + camera + "'" + did_you_mean(camera, names) +
+                     "; its cameras: " + (names.empty() ? std::string("none") : join(names)));
   }
 }
 
@@ -95,8 +95,7 @@ struct OffscreenRenderer::Impl {
   }
 };
 
-OffscreenRenderer::OffscreenRenderer(const mjModel* m, int width, int height)
-    : impl_(std::make_unique<Impl>()) {
+OffscreenRenderer::OffscreenRenderer(const mjModel* m, int width, int height) : impl_(std::make_unique<Impl>()) {
   offscreen_check(m, width, height);
   gl_probe();
   Impl& r = *impl_;

@@ -42,7 +42,6 @@ class OffscreenRenderer {
   Image render(const mjData* d, const std::string& camera = "", const std::vector<Marker>& markers = {},
                bool shadows = true);
 
-
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

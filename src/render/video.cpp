@@ -32,7 +32,8 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps
   if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
     throw InputError("video '" + name_ + "': exists and is not a regular file; give a file name such as run.mp4");
   const fs::path p(path);
-  partial_ = (p.parent_path() / (std::string(".") + p.filename().string() + ".partial-" + std::to_string(getpid()))).string();
+  partial_ =
+      (p.parent_path() / (std::string(".") + p.filename().string() + ".partial-" + std::to_string(getpid()))).string();
 
   // A socket, not a pipe, so that a write to an ffmpeg that died is EPIPE (MSG_NOSIGNAL), never a
   // SIGPIPE that would kill the run.
@@ -50,10 +51,10 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps
   fd_ = sv[0];
 
   const std::string size = std::to_string(width) + "x" + std::to_string(height), rate = std::to_string(fps);
-  std::vector<std::string> args{"ffmpeg", "-hide_banner", "-loglevel", "error", "-y",
-                                "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", rate, "-i", "-",
-                                "-an", "-c:v", "libx264", "-pix_fmt", "yuv420p", "-movflags", "+faststart",
-                                "-f", "mp4", partial_};
+  std::vector<std::string> args{
+      "ffmpeg",   "-hide_banner", "-loglevel", "error",      "-y", "-f",  "rawvideo", "-pix_fmt", "rgb24",
+      "-s",       size,           "-r",        rate,         "-i", "-",   "-an",      "-c:v",     "libx264",
+      "-pix_fmt", "yuv420p",      "-movflags", "+faststart", "-f", "mp4", partial_};
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());

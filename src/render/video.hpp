@@ -50,8 +50,8 @@ class VideoWriter {
 
   std::string path_, name_, partial_;
   int width_ = 0, height_ = 0, fps_ = 0, frames_ = 0;
-  int fd_ = -1;         // our end of the socket that is ffmpeg's stdin
-  int log_fd_ = -1;     // ffmpeg's stderr: an unlinked temporary file
+  int fd_ = -1;      // our end of the socket that is ffmpeg's stdin
+  int log_fd_ = -1;  // ffmpeg's stderr: an unlinked temporary file
   pid_t pid_ = -1;
 };
 

@@ -80,14 +80,14 @@ DataPtr data_make(const mjModel* m) {
 int scene_id(const mjModel* m, mjtObj type, const std::string& name) {
   const int id = mj_name2id(m, type, name.c_str());
   if (id < 0) {
-    const char* kind = type == mjOBJ_SITE    ? "site"
-                       : type == mjOBJ_JOINT ? "joint"
-                       : type == mjOBJ_BODY  ? "body"
-                       : type == mjOBJ_GEOM  ? "geom"
-                       : type == mjOBJ_CAMERA ? "camera"
+    const char* kind = type == mjOBJ_SITE       ? "site"
+                       : type == mjOBJ_JOINT    ? "joint"
+                       : type == mjOBJ_BODY     ? "body"
+                       : type == mjOBJ_GEOM     ? "geom"
+                       : type == mjOBJ_CAMERA   ? "camera"
                        : type == mjOBJ_ACTUATOR ? "actuator"
-                       : type == mjOBJ_KEY   ? "keyframe"
-                                             : "element";
+                       : type == mjOBJ_KEY      ? "keyframe"
+                                                : "element";
     throw InputError(scene_name(m) + " has no " + kind + " named '" + name + "'");
   }
   return id;
@@ -95,18 +95,20 @@ int scene_id(const mjModel* m, mjtObj type, const std::string& name) {
 
 void scene_reset(const mjModel* m, mjData* d, const std::string& key) {
   const int k = key.empty() ? -1 : mj_name2id(m, mjOBJ_KEY, key.c_str());
-  if (k >= 0)
-    mj_resetDataKeyframe(m, d, k);
-  else
-    mj_resetData(m, d);
+  if (k >= 0) mj_resetDataKeyframe(m, d, k);
+  else mj_resetData(m, d);
   mj_forward(m, d);
 }
 
 std::string scene_warning(const mjData* d) {
-  static const char* const names[mjNWARNING] = {
-      "inertia matrix too close to singular", "contact buffer full", "constraint buffer full",
-      "visual buffer full", "bad qpos (NaN or huge)", "bad qvel (NaN or huge)",
-      "bad qacc (NaN or huge)", "bad ctrl (NaN or huge)"};
+  static const char* const names[mjNWARNING] = {"inertia matrix too close to singular",
+                                                "contact buffer full",
+                                                "constraint buffer full",
+                                                "visual buffer full",
+                                                "bad qpos (NaN or huge)",
+                                                "bad qvel (NaN or huge)",
+                                                "bad qacc (NaN or huge)",
+                                                "bad ctrl (NaN or huge)"};
   // No time in the message: on bad qpos/qvel/qacc MuJoCo has already reset d (time 0 again);
   // the caller knows the cycle.
   for (int i = 0; i < mjNWARNING; ++i) {

@@ -120,21 +120,23 @@ nlohmann::json acting_json(const ActingDefaults& d, const ActingCheck& c, double
 std::vector<std::string> acting_warnings(const std::function<bool(const std::string&)>& uses, const ActingDefaults& d,
                                          const ActingCheck& c, double r, const Modulation& mod) {
   std::vector<std::string> out;
-  const std::string geometry = "row spacing s " + (std::isfinite(d.row_spacing) ? cm(d.row_spacing) : "none (one pass)") +
-                               ", newest logged point L = " + cm(d.lag) + " behind the aim; nearest logged point on the plan " +
-                               (std::isfinite(c.nearest_min) ? cm(c.nearest_min) : "none") +
-                               " (docs/spraying.md \"The acting regime\")";
+  const std::string geometry =
+      "row spacing s " + (std::isfinite(d.row_spacing) ? cm(d.row_spacing) : "none (one pass)") +
+      ", newest logged point L = " + cm(d.lag) + " behind the aim; nearest logged point on the plan " +
+      (std::isfinite(c.nearest_min) ? cm(c.nearest_min) : "none") + " (docs/spraying.md \"The acting regime\")";
   if (uses("task.avoid_radius")) {
     if (c.constraint_fraction == 0)
-      out.push_back("AvoidLookAtSphere (r = " + cm(r) + ") can never act on the planned raster: no logged point comes within r; " + geometry);
+      out.push_back("AvoidLookAtSphere (r = " + cm(r) +
+                    ") can never act on the planned raster: no logged point comes within r; " + geometry);
     else if (c.own_trail_fraction > 0.5)
-      out.push_back("AvoidLookAtSphere (r = " + cm(r) + ") binds on its own trail in most planned cycles (r above L): " +
-                    "expect infeasible solves; " + geometry);
+      out.push_back("AvoidLookAtSphere (r = " + cm(r) +
+                    ") binds on its own trail in most planned cycles (r above L): " + "expect infeasible solves; " +
+                    geometry);
   }
   const bool g_A = uses("modulation.beta_0");
   if (g_A && mod.beta == Modulation::Beta::Kernel && c.kernel_fraction == 0)
-    out.push_back("the kernel (sigma " + cm(mod.sigma) + ", cut-off " + cm(mod.cutoff) + ", beta_0 " + std::to_string(mod.beta_0) +
-                  ") can never act on the planned raster: every weight is 0; " + geometry);
+    out.push_back("the kernel (sigma " + cm(mod.sigma) + ", cut-off " + cm(mod.cutoff) + ", beta_0 " +
+                  std::to_string(mod.beta_0) + ") can never act on the planned raster: every weight is 0; " + geometry);
   if (g_A && mod.beta == Modulation::Beta::Constant && mod.beta_0 == 0)
     out.push_back("constant beta with beta_0 = 0: g_A is 0 in every cycle");
   return out;

@@ -51,7 +51,8 @@ struct ActingDefaults {
 };
 ActingDefaults spray_acting_defaults(const RasterGeometry& g, int delay);
 
-// The constant beta_0 of the paper's tuning (docs/spraying.md "The acting regime"): the spray default for modulation.beta = constant.
+// The constant beta_0 of the paper's tuning (docs/spraying.md "The acting regime"): the spray default for
+// modulation.beta = constant.
 inline constexpr double kConstantBeta0 = -1e-4;
 
 // The push from a straight pass of points every `advance` at distance d from the aim, per unit
@@ -61,11 +62,11 @@ double kernel_pass_push(const Modulation& mod, double advance, double d);
 double kernel_default_beta_0(const ActingDefaults& d, const Modulation& mod);
 
 struct ActingCheck {
-  int cycles = 0;                   // planned spraying cycles
-  double nearest_min = 0;           // m, over the cycles with a logged point (infinity without)
-  double constraint_fraction = 0;   // of cycles with a logged point within r
-  double own_trail_fraction = 0;    // of cycles whose newest logged point is within r
-  double kernel_fraction = 0;       // of cycles with a non-zero kernel weight
+  int cycles = 0;                  // planned spraying cycles
+  double nearest_min = 0;          // m, over the cycles with a logged point (infinity without)
+  double constraint_fraction = 0;  // of cycles with a logged point within r
+  double own_trail_fraction = 0;   // of cycles whose newest logged point is within r
+  double kernel_fraction = 0;      // of cycles with a non-zero kernel weight
 };
 // Distances are between world points on the wall (wall_point of the chart input): for a nozzle
 // held along the normal they are the axis distances of AvoidLookAtSphere on the plane and to

@@ -23,10 +23,22 @@ struct Rgb {
 constexpr Rgb kWhite{255, 255, 255}, kBlack{0, 0, 0}, kSkyBlue{86, 180, 233}, kBluishGreen{0, 158, 115};
 
 // matplotlib's inferno at 17 evenly spaced points: perceptually uniform, black to pale yellow.
-constexpr std::array<Rgb, 17> kInferno{{{0, 0, 4},       {11, 7, 36},    {33, 12, 74},   {61, 9, 101},
-                                        {87, 16, 110},   {113, 25, 110}, {138, 34, 106}, {163, 44, 97},
-                                        {188, 55, 84},   {210, 70, 68},  {228, 90, 49},  {241, 115, 29},
-                                        {249, 142, 9},   {252, 172, 17}, {249, 203, 53}, {242, 234, 105},
+constexpr std::array<Rgb, 17> kInferno{{{0, 0, 4},
+                                        {11, 7, 36},
+                                        {33, 12, 74},
+                                        {61, 9, 101},
+                                        {87, 16, 110},
+                                        {113, 25, 110},
+                                        {138, 34, 106},
+                                        {163, 44, 97},
+                                        {188, 55, 84},
+                                        {210, 70, 68},
+                                        {228, 90, 49},
+                                        {241, 115, 29},
+                                        {249, 142, 9},
+                                        {252, 172, 17},
+                                        {249, 203, 53},
+                                        {242, 234, 105},
                                         {252, 255, 164}}};
 
 Rgb inferno(double t) {
@@ -173,12 +185,9 @@ std::pair<double, std::string> scale_bar(double width_m) {
   for (double f : {2.0, 5.0})
     if (f * mag <= width_m / 5) len = f * mag;
   char buf[32];
-  if (len >= 1)
-    std::snprintf(buf, sizeof buf, "%g m", len);
-  else if (len >= 0.01)
-    std::snprintf(buf, sizeof buf, "%g cm", len * 100);
-  else
-    std::snprintf(buf, sizeof buf, "%g mm", len * 1000);
+  if (len >= 1) std::snprintf(buf, sizeof buf, "%g m", len);
+  else if (len >= 0.01) std::snprintf(buf, sizeof buf, "%g cm", len * 100);
+  else std::snprintf(buf, sizeof buf, "%g mm", len * 1000);
   return {len, buf};
 }
 
@@ -195,8 +204,8 @@ Vec2 coverage_pixel(const SprayGrid& g, const CoverageImageOptions& opt, double 
   return {kMargin + (u - g.u0) / g.du * s, kTop + (g.v0 + g.nv * g.dv - v) / g.dv * s};
 }
 
-Image coverage_image(const SprayGrid& g, const Rect& target, std::span<const Vec2> input,
-                     std::span<const Vec2> sprayed, const CoverageImageOptions& opt) {
+Image coverage_image(const SprayGrid& g, const Rect& target, std::span<const Vec2> input, std::span<const Vec2> sprayed,
+                     const CoverageImageOptions& opt) {
   if (opt.px_per_cell < 1 || opt.px_per_cell > 16 || g.nu < 1 || g.nv < 1)
     throw RuntimeError("coverage_image: expected a non-empty grid and 1..16 pixels per cell");
   const int s = opt.px_per_cell, map_w = g.nu * s, map_h = g.nv * s;

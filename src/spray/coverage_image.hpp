@@ -20,8 +20,8 @@ struct CoverageImageOptions {
                         // Give the same value to images that are to be compared.
 };
 
-Image coverage_image(const SprayGrid& g, const Rect& target, std::span<const Vec2> input,
-                     std::span<const Vec2> sprayed, const CoverageImageOptions& opt = {});
+Image coverage_image(const SprayGrid& g, const Rect& target, std::span<const Vec2> input, std::span<const Vec2> sprayed,
+                     const CoverageImageOptions& opt = {});
 
 // The thickness on the wall as markers for a rendered frame (a video of spraying): flat boxes on
 // the surface, 2 mm in front of it, over squares of about `cell` (the grid's cells averaged), in

@@ -18,9 +18,10 @@ double share(int count, int of) { return of > 0 ? static_cast<double>(count) / o
 void coverage_keys(KeyVisitor& v, CoverageParams& p) {
   v.number(p.threshold, {"coverage.threshold", "1", "share of h* a target cell needs to count as covered"},
            Range{0, 1, true});
-  v.number(p.target_thickness,
-           {"coverage.target_thickness", "m", "h*, 0 = what a perfectly uniform job would lay with the emitted material"},
-           Range{0, 1});
+  v.number(
+      p.target_thickness,
+      {"coverage.target_thickness", "m", "h*, 0 = what a perfectly uniform job would lay with the emitted material"},
+      Range{0, 1});
 }
 
 CoverageMetrics coverage_metrics(const SprayGrid& g, const Rect& target, double emitted, const CoverageParams& p) {
@@ -44,8 +45,8 @@ CoverageMetrics coverage_metrics(const SprayGrid& g, const Rect& target, double 
   m.in_target = sum_target * area;
   m.lost = emitted - m.on_grid;
   m.h_mean_target = m.target_cells > 0 ? sum_target / m.target_cells : kNaN;
-  m.h_star = p.target_thickness > 0 ? p.target_thickness
-                                    : (m.target_cells > 0 ? emitted / (m.target_cells * area) : 0.0);
+  m.h_star =
+      p.target_thickness > 0 ? p.target_thickness : (m.target_cells > 0 ? emitted / (m.target_cells * area) : 0.0);
 
   // Pass 2: shares, and the variance about the mean (two passes: no cancellation).
   const double covered_h = p.threshold * m.h_star, sprayed_h = kSprayedFraction * m.h_star;

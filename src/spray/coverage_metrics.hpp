@@ -31,13 +31,12 @@ struct CoverageMetrics {
   double h_star = 0;  // m
   double coverage = 0, overlap_thickness = 0, overlap_passes = 0, cv = 0, overspray = 0;
   double emitted = 0, on_grid = 0, in_target = 0, lost = 0;  // volumes, m^3
-  double h_mean_target = 0, h_max = 0;                        // m
+  double h_mean_target = 0, h_max = 0;                       // m
   int target_cells = 0, sprayed_cells = 0;
 };
 
 // emitted: the volume the nozzle emitted (Deposition::emitted()).
-CoverageMetrics coverage_metrics(const SprayGrid& g, const Rect& target, double emitted,
-                                 const CoverageParams& p = {});
+CoverageMetrics coverage_metrics(const SprayGrid& g, const Rect& target, double emitted, const CoverageParams& p = {});
 
 nlohmann::json to_json(const CoverageMetrics& m);
 

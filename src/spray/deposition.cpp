@@ -37,7 +37,11 @@ void deposition_keys(KeyVisitor& v, DepositionParams& p) {
 }
 
 Deposition::Deposition(const Wall& wall, double psi, const DepositionParams& p)
-    : wall_(wall), psi_(psi), sigma_(p.sigma_ratio * psi), Q_(p.Q), cos_psi_(std::cos(psi)),
+    : wall_(wall),
+      psi_(psi),
+      sigma_(p.sigma_ratio * psi),
+      Q_(p.Q),
+      cos_psi_(std::cos(psi)),
       grid_(wall.extent, p.cell) {
   if (!(psi > 0 && psi < std::numbers::pi / 2))
     throw InputError("deposition: cone half-angle psi = " + std::to_string(psi) + " must be in (0, pi/2)");
@@ -46,7 +50,9 @@ Deposition::Deposition(const Wall& wall, double psi, const DepositionParams& p)
   // K = 1 / int_0^psi exp(-g^2 / (2 sigma^2)) 2 pi sin(g) dg, by composite Simpson: the integrand
   // is smooth, so 2000 intervals leave an error far below 1e-10.
   constexpr int kN = 2000;
-  const auto f = [this](double g) { return std::exp(-g * g / (2 * sigma_ * sigma_)) * 2 * std::numbers::pi * std::sin(g); };
+  const auto f = [this](double g) {
+    return std::exp(-g * g / (2 * sigma_ * sigma_)) * 2 * std::numbers::pi * std::sin(g);
+  };
   const double step = psi_ / kN;
   double sum = f(0) + f(psi_);
   for (int k = 1; k < kN; ++k) sum += (k % 2 ? 4 : 2) * f(k * step);

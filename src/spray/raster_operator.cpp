@@ -14,7 +14,8 @@ void raster_keys(KeyVisitor& v, RasterParams& p) {
   v.number(p.margin, {"operator.margin", "m", "inset of the raster from the target's edges"}, kNonNegative);
   v.number(p.noise, {"operator.noise", "m", "standard deviation of the operator's per-point noise in u and v"},
            Range{0, 1});
-  v.integer(p.approach_cycles, {"run.approach_cycles", "1", "cycles with the spray off bringing the aim point to the raster"},
+  v.integer(p.approach_cycles,
+            {"run.approach_cycles", "1", "cycles with the spray off bringing the aim point to the raster"},
             Range{0, 1e6});
 }
 

@@ -14,8 +14,8 @@
 namespace sa {
 
 struct RasterParams {
-  int points = 469;      // input points = spraying cycles (the paper's 469)
-  int rows = 7;          // horizontal passes, top to bottom
+  int points = 469;       // input points = spraying cycles (the paper's 469)
+  int rows = 7;           // horizontal passes, top to bottom
   double margin = 0.035;  // inset of the raster from the target's edges, m
   double noise = 0.0;     // standard deviation of the per-point noise in u and v, m
   int approach_cycles = 100;

@@ -13,7 +13,11 @@ constexpr int kWallGroup = 2;  // the wall geoms' group in the spray scenes
 
 SprayEnv::SprayEnv(const mjModel* m, const Arm& arm, int nozzle_site, const Wall& wall, double psi,
                    const DepositionParams& dep, double dt)
-    : Environment(m, arm, dt), nozzle_(nozzle_site), wall_(wall), dep_params_(dep), psi_(psi),
+    : Environment(m, arm, dt),
+      nozzle_(nozzle_site),
+      wall_(wall),
+      dep_params_(dep),
+      psi_(psi),
       deposition_(wall_, psi, dep) {}
 
 void SprayEnv::reset() {

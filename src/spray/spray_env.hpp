@@ -10,8 +10,8 @@ namespace sa {
 
 class SprayEnv final : public Environment {
  public:
-  SprayEnv(const mjModel* m, const Arm& arm, int nozzle_site, const Wall& wall, double psi,
-           const DepositionParams& dep, double dt);
+  SprayEnv(const mjModel* m, const Arm& arm, int nozzle_site, const Wall& wall, double psi, const DepositionParams& dep,
+           double dt);
 
   void reset() override;
   void perceive(Cycle& c) override;

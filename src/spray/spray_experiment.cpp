@@ -23,7 +23,8 @@ void spray_keys(KeyVisitor& v, SprayParams& p) {
   spray_task_keys(v, p.task);
   deposition_keys(v, p.dep);
   coverage_keys(v, p.cov);
-  v.number(p.image_h_max, {"coverage.image_h_max", "m", "thickness at the top of coverage.png's colour scale, 0 = the maximum"},
+  v.number(p.image_h_max,
+           {"coverage.image_h_max", "m", "thickness at the top of coverage.png's colour scale, 0 = the maximum"},
            kNonNegative);
 }
 
@@ -35,8 +36,9 @@ Schema spray_schema() {
   s.set_default("mode", std::string("modulation"));
   s.set_default("scene", std::string("spray"));
   // The local mechanisms' defaults follow the planned raster (spray_resolve).
-  s.set_derived("modulation.beta_0", "constant beta: -1e-4 (the paper's tuning); kernel: the push of the "
-                                     "constraint's default, docs/spraying.md \"The acting regime\"");
+  s.set_derived("modulation.beta_0",
+                "constant beta: -1e-4 (the paper's tuning); kernel: the push of the "
+                "constraint's default, docs/spraying.md \"The acting regime\"");
   s.set_derived("modulation.sigma", "the planned raster: cutoff / 3, docs/spraying.md \"The acting regime\"");
   s.set_derived("modulation.cutoff", "the planned raster: min(L, 2 s), docs/spraying.md \"The acting regime\"");
   s.set_default("solver.time_limit", 0.0);
@@ -50,7 +52,8 @@ namespace {
 // nozzle's standoff and angle.
 class SprayRecorder final : public Recorder {
  public:
-  SprayRecorder(const SprayEnv& env, const SprayTask& task, const RasterOperator& op) : env_(env), task_(task), op_(op) {}
+  SprayRecorder(const SprayEnv& env, const SprayTask& task, const RasterOperator& op)
+      : env_(env), task_(task), op_(op) {}
 
  protected:
   std::vector<std::string> extra_columns() const override {
@@ -58,8 +61,15 @@ class SprayRecorder final : public Recorder {
   }
   void extra(const Cycle& c, std::vector<double>& v) const override {
     const Vec2 phi = wall_chart(env_.wall(), c.phi);
-    v = {op_.h_uv().x(), op_.h_uv().y(), phi.x(), phi.y(), task_.p_uv().x(), task_.p_uv().y(),
-         env_.standoff(), env_.angle() * 180 / M_PI, env_.off_wall() ? 1.0 : 0.0};
+    v = {op_.h_uv().x(),
+         op_.h_uv().y(),
+         phi.x(),
+         phi.y(),
+         task_.p_uv().x(),
+         task_.p_uv().y(),
+         env_.standoff(),
+         env_.angle() * 180 / M_PI,
+         env_.off_wall() ? 1.0 : 0.0};
   }
 
  private:
@@ -105,7 +115,8 @@ class SprayTrial final : public ExperimentTrial {
 };
 
 std::string timing_csv(const std::vector<std::vector<CycleRow>>& reps) {
-  std::string t = "repetition,cycle,n_points,setup_wall_s,solve_wall_s,setup_cpu_s,solve_cpu_s,iterations,active,status\n";
+  std::string t =
+      "repetition,cycle,n_points,setup_wall_s,solve_wall_s,setup_cpu_s,solve_cpu_s,iterations,active,status\n";
   char buf[200];
   for (std::size_t rep = 0; rep < reps.size(); ++rep)
     for (std::size_t k = 0; k < reps[rep].size(); ++k) {
@@ -177,7 +188,8 @@ ActingDefaults spray_resolve(Settings& s, const mjModel* m) {
     if (const double b = kernel_default_beta_0(d, mod); b != 0)
       s.resolve("modulation.beta_0", b, from, used("modulation.beta_0"));
   }
-  s.resolve("modulation.beta_0", kConstantBeta0, "the paper's constant tuning (docs/spraying.md \"The acting regime\")");
+  s.resolve("modulation.beta_0", kConstantBeta0,
+            "the paper's constant tuning (docs/spraying.md \"The acting regime\")");
   return d;
 }
 
@@ -233,8 +245,10 @@ class SprayRun final : public ExperimentJob {
       }
     CoverageImageOptions img_opt;
     img_opt.h_max = p_.image_h_max;
-    png_write(out.file("coverage.png"), coverage_image(job.env.deposition().grid(), wall_.target, input_uv, sprayed_uv, img_opt));
-    if (p_.common.render.enabled) png_write(out.file("scene.png"), renderer->render(job.env.forward(), p_.common.render.camera));
+    png_write(out.file("coverage.png"),
+              coverage_image(job.env.deposition().grid(), wall_.target, input_uv, sprayed_uv, img_opt));
+    if (p_.common.render.enabled)
+      png_write(out.file("scene.png"), renderer->render(job.env.forward(), p_.common.render.camera));
     return job.rec.csv(/*timing=*/false);
   }
 
@@ -247,7 +261,8 @@ class SprayRun final : public ExperimentJob {
     for (const char* k : {"coverage", "overlap_thickness", "overlap_passes", "thickness_cv", "overspray"})
       if (!end_.unstable() && !j_["coverage"][k].is_number()) bad += (bad.empty() ? "" : ", ") + std::string(k);
     if (!bad.empty())
-      throw RuntimeError("the job's metrics are not finite (" + bad + "): nothing was written to '" + out.final_path() + "'");
+      throw RuntimeError("the job's metrics are not finite (" + bad + "): nothing was written to '" + out.final_path() +
+                         "'");
     write_text(out.file("timing.csv"), timing_csv(reps_));
     j_["timing"] = timing_json(reps_);
     return j_;
@@ -323,10 +338,12 @@ std::string spray_summary(const nlohmann::json& m, const std::string& out) {
   return line;
 }
 
-const bool registered = Registry<ExperimentDef>::add(
-    {"spray", "Run one spraying job (paper Fig. 5-7)", spray_schema,
-     [](Settings& s, std::uint64_t seed, bool) -> std::unique_ptr<ExperimentJob> { return std::make_unique<SprayRun>(s, seed); },
-     spray_summary});
+const bool registered =
+    Registry<ExperimentDef>::add({"spray", "Run one spraying job (paper Fig. 5-7)", spray_schema,
+                                  [](Settings& s, std::uint64_t seed, bool) -> std::unique_ptr<ExperimentJob> {
+                                    return std::make_unique<SprayRun>(s, seed);
+                                  },
+                                  spray_summary});
 
 }  // namespace
 

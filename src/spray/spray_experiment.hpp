@@ -24,9 +24,9 @@
 namespace sa {
 
 struct SprayParams {
-  CommonParams common;  // mode, scene, run.dt, solver.*, render.*
-  RasterParams op;      // operator.*, run.approach_cycles
-  SprayTaskParams task; // task.*, history.*
+  CommonParams common;   // mode, scene, run.dt, solver.*, render.*
+  RasterParams op;       // operator.*, run.approach_cycles
+  SprayTaskParams task;  // task.*, history.*
   DepositionParams dep;
   CoverageParams cov;
   double image_h_max = 0;  // m, the coverage map's colour scale (0: the grid's maximum)

@@ -15,13 +15,15 @@ void spray_task_keys(KeyVisitor& v, SprayTaskParams& p) {
   v.number(p.avoid_radius, {"task.avoid_radius", "m", "radius r of AvoidLookAtSphere (eq. 14)"}, Range{0, 1, true},
            "the planned raster: s + min((L - s) / 4, margin / (rows - 1)), docs/spraying.md \"The acting regime\"");
   v.choice(p.screening,
-           {"task.avoid_screening", "", "which AvoidLookAtSphere rows enter a solve (same solution): "
-                                        "working set, reachable points, or every point (the paper's form)"},
+           {"task.avoid_screening", "",
+            "which AvoidLookAtSphere rows enter a solve (same solution): "
+            "working set, reachable points, or every point (the paper's form)"},
            {{"working_set", AvoidConstraint::Screening::WorkingSet},
             {"reachable", AvoidConstraint::Screening::Reachable},
             {"full", AvoidConstraint::Screening::Full}});
   v.integer(p.delay, {"history.delay", "1", "cycles before a sprayed point enters e_{0:t}"}, Range{0, 1e6});
-  v.number(p.grid_cell, {"history.grid_cell", "m", "hash-grid cell of e_{0:t}; a kernel query visits the cells within its cut-off"},
+  v.number(p.grid_cell,
+           {"history.grid_cell", "m", "hash-grid cell of e_{0:t}; a kernel query visits the cells within its cut-off"},
            Range{1e-3, 10});
 }
 

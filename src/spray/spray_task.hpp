@@ -20,14 +20,15 @@ namespace sa {
 
 struct SprayTaskParams {
   double rho_look_at = 1e4, rho_axis_align = 1e4, rho_standoff = 1e3;
-  PostureParams posture;                      // Nominal and MotionSmooth
-  std::optional<double> standoff;             // delta*, m; default: the scene's spray_standoff
+  PostureParams posture;           // Nominal and MotionSmooth
+  std::optional<double> standoff;  // delta*, m; default: the scene's spray_standoff
   // 0.25 rad (14 deg): a shotcrete-like cone, footprint radius 7 cm at the 0.28 m standoff.
   double psi = 0.25;
-  std::optional<double> avoid_radius;  // r of AvoidLookAtSphere, m; default: the acting regime (spray/acting_regime.hpp)
+  std::optional<double>
+      avoid_radius;  // r of AvoidLookAtSphere, m; default: the acting regime (spray/acting_regime.hpp)
   AvoidConstraint::Screening screening = AvoidConstraint::Screening::WorkingSet;
-  int delay = 10;                              // logging delay of e_t, cycles
-  double grid_cell = 0.06;                     // hash-grid cell of e_{0:t}, m
+  int delay = 10;           // logging delay of e_t, cycles
+  double grid_cell = 0.06;  // hash-grid cell of e_{0:t}, m
 };
 void spray_task_keys(KeyVisitor& v, SprayTaskParams& p);
 

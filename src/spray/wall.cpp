@@ -28,8 +28,8 @@ void set_frame(Wall& w, const Vec3& c, const Vec3& e_u, const Vec3& e_v) {
 
 void set_rects(Wall& w, const Rect& extent, const Rect& target) {
   const auto ok = [](const Rect& r) {
-    return std::isfinite(r.u_min) && std::isfinite(r.u_max) && std::isfinite(r.v_min) &&
-           std::isfinite(r.v_max) && r.u_min < r.u_max && r.v_min < r.v_max;
+    return std::isfinite(r.u_min) && std::isfinite(r.u_max) && std::isfinite(r.v_min) && std::isfinite(r.v_max) &&
+           r.u_min < r.u_max && r.v_min < r.v_max;
   };
   if (!ok(extent) || !ok(target)) throw InputError("wall: the extent and target rectangles must be non-empty");
   if (!extent.contains(target.u_min, target.v_min) || !extent.contains(target.u_max, target.v_max))
@@ -58,8 +58,8 @@ Wall wall_plane(const Vec3& c, const Vec3& e_u, const Vec3& e_v, const Rect& ext
   return w;
 }
 
-Wall wall_cylinder(const Vec3& c, const Vec3& e_u, const Vec3& e_v, double R, Wall::Arc arc,
-                   const Rect& extent, const Rect& target) {
+Wall wall_cylinder(const Vec3& c, const Vec3& e_u, const Vec3& e_v, double R, Wall::Arc arc, const Rect& extent,
+                   const Rect& target) {
   Wall w;
   w.kind = Wall::Kind::Cylinder;
   if (!(R > 0) || !std::isfinite(R)) throw InputError("wall: the cylinder radius must be positive");
@@ -68,8 +68,8 @@ Wall wall_cylinder(const Vec3& c, const Vec3& e_u, const Vec3& e_v, double R, Wa
   set_frame(w, c, e_u, e_v);
   set_rects(w, extent, target);
   // The arc coordinate comes from atan2, single-valued only within half a turn of c.
-  const double s_max = arc == Wall::Arc::U ? std::max(-extent.u_min, extent.u_max)
-                                           : std::max(-extent.v_min, extent.v_max);
+  const double s_max =
+      arc == Wall::Arc::U ? std::max(-extent.u_min, extent.u_max) : std::max(-extent.v_min, extent.v_max);
   if (s_max >= std::numbers::pi * R) throw InputError("wall: the cylinder section must span less than a full turn");
   return w;
 }

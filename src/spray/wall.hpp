@@ -32,12 +32,12 @@ struct Wall {
   enum class Kind { Plane, Cylinder };
   enum class Arc { U, V };  // cylinder: the chart coordinate that runs along the circumference
   Kind kind = Kind::Plane;
-  Vec3 c = Vec3::Zero();  // chart origin (u, v) = (0, 0), on the surface
+  Vec3 c = Vec3::Zero();                                             // chart origin (u, v) = (0, 0), on the surface
   Vec3 e_u = Vec3::UnitX(), e_v = Vec3::UnitY(), n = Vec3::UnitZ();  // orthonormal frame at c
-  double R = 0;           // cylinder radius
+  double R = 0;                                                      // cylinder radius
   Arc arc = Arc::U;
-  Rect extent;            // the physical wall; the thickness grid covers exactly this
-  Rect target;            // the area to be sprayed, inside extent
+  Rect extent;  // the physical wall; the thickness grid covers exactly this
+  Rect target;  // the area to be sprayed, inside extent
 
   Vec3 axis_point() const { return c + R * n; }                // cylinder
   Vec3 axis_dir() const { return arc == Arc::U ? e_v : e_u; }  // cylinder
@@ -46,8 +46,8 @@ struct Wall {
 // Build and validate (InputError on a bad frame or rectangle). e_u and e_v must be orthonormal to
 // 1e-6; they are then made exactly so, so that chart round trips hold to rounding.
 Wall wall_plane(const Vec3& c, const Vec3& e_u, const Vec3& e_v, const Rect& extent, const Rect& target);
-Wall wall_cylinder(const Vec3& c, const Vec3& e_u, const Vec3& e_v, double R, Wall::Arc arc,
-                   const Rect& extent, const Rect& target);
+Wall wall_cylinder(const Vec3& c, const Vec3& e_u, const Vec3& e_v, double R, Wall::Arc arc, const Rect& extent,
+                   const Rect& target);
 
 // World point of a chart point.
 Vec3 wall_point(const Wall& w, double u, double v);

@@ -42,12 +42,9 @@ std::string version_text() {
   const BuildInfo& b = build_info();
   std::string dirty = " (source tree state unknown)";
   if (b.git_dirty) dirty = *b.git_dirty ? " (source tree with local changes)" : " (source tree clean)";
-  return "sabench " + b.version + "\n" +
-         "git revision " + b.git_revision + (b.git_revision == "unknown" ? "" : dirty) + "\n" +
-         "build " + b.build_type + ", " + b.compiler + "\n" +
-         "MuJoCo " + b.mujoco + "\n" +
-         "Ipopt " + b.ipopt + "\n" +
-         "NLopt " + b.nlopt;
+  return "sabench " + b.version + "\n" + "git revision " + b.git_revision + (b.git_revision == "unknown" ? "" : dirty) +
+         "\n" + "build " + b.build_type + ", " + b.compiler + "\n" + "MuJoCo " + b.mujoco + "\n" + "Ipopt " + b.ipopt +
+         "\n" + "NLopt " + b.nlopt;
 }
 
 }  // namespace sa

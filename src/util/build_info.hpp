@@ -9,9 +9,9 @@
 namespace sa {
 
 struct BuildInfo {
-  std::string version;             // the project's version (CMakeLists.txt)
-  std::string git_revision;        // "unknown" when built outside a git checkout
-  std::optional<bool> git_dirty;   // empty when the revision is unknown
+  std::string version;            // the project's version (CMakeLists.txt)
+  std::string git_revision;       // "unknown" when built outside a git checkout
+  std::optional<bool> git_dirty;  // empty when the revision is unknown
   std::string build_type, compiler;
   std::string mujoco, ipopt, nlopt;
 };

@@ -18,11 +18,9 @@ namespace sa {
 namespace {
 
 bool valid_key(const std::string& key) {
-  if (key.empty() || key.front() == '.' || key.back() == '.' || key.find("..") != std::string::npos)
-    return false;
+  if (key.empty() || key.front() == '.' || key.back() == '.' || key.find("..") != std::string::npos) return false;
   for (char c : key)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
-      return false;
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
   return true;
 }
 
@@ -60,7 +58,6 @@ bool valid_utf8(const std::string& s) {
   return true;
 }
 
-
 }  // namespace
 
 // toml++ 3.3.0 (Debian bookworm) runs into __builtin_unreachable, undefined behaviour, when its
@@ -78,7 +75,8 @@ int toml_unsafe_line(const std::string& s, std::string* why) {
   int key_depth = 0;  // the dots of this line's key or table header: tables nested by a key
   const auto too_deep = [&](std::size_t depth) {
     if (depth <= static_cast<std::size_t>(kTomlMaxDepth)) return false;
-    if (why) *why = "nested more than " + std::to_string(kTomlMaxDepth) + " levels deep (tables, arrays or dotted keys)";
+    if (why)
+      *why = "nested more than " + std::to_string(kTomlMaxDepth) + " levels deep (tables, arrays or dotted keys)";
     return true;
   };
   bool trimming = false;  // after a line-ending backslash in """: the parser skips whitespace
@@ -162,12 +160,9 @@ int toml_unsafe_line(const std::string& s, std::string* why) {
         if (st == kMlBasic && c == '\\') {
           std::size_t j = i + 1;
           while (j < s.size() && (s[j] == ' ' || s[j] == '\t' || s[j] == '\r')) ++j;
-          if (j < s.size() && s[j] == '\n')
-            trimming = true;
-          else if (!valid_escape(i + 1))
-            return line;
-          else
-            ++i;  // an escaped character
+          if (j < s.size() && s[j] == '\n') trimming = true;
+          else if (!valid_escape(i + 1)) return line;
+          else ++i;  // an escaped character
         } else if (c == q && quotes(i, q) >= 3) {
           i += std::min<std::size_t>(quotes(i, q), 5) - 1;  // up to two quotes end the content
           st = kNormal;
@@ -183,13 +178,12 @@ void toml_refuse_unsafe(const std::string& text, const std::string& path) {
   std::string why;  // set through the pointer when the document is too deep (cppcheck does not follow it)
   const int line = toml_unsafe_line(text, &why);
   if (line == 0) return;
-  const std::string what =
-      why.empty() ? "TOML syntax error: a non-ASCII character outside a string or comment (or in a string right after "  // cppcheck-suppress knownConditionTrueFalse
-                    "another token), or an invalid escape"
-                  : "the TOML document is " + why + ": a sabench config has a few";
+  const std::string what = why.empty() ? "TOML syntax error: a non-ASCII character outside a string or comment (or in "
+                                         "a string right after "  // cppcheck-suppress knownConditionTrueFalse
+                                         "another token), or an invalid escape"
+                                       : "the TOML document is " + why + ": a sabench config has a few";
   throw InputError(path + ":" + std::to_string(line) + ": " + what);
 }
-
 
 namespace {
 
@@ -210,8 +204,9 @@ Value to_value(const toml::node& n, const std::string& where, const std::string&
       if (auto i = e.value_exact<std::int64_t>()) nums.push_back(static_cast<double>(*i));
       else if (auto d = e.value_exact<double>()) nums.push_back(*d);
       else if (auto s = e.value_exact<std::string>()) strs.push_back(*s);
-      else throw InputError(where + ": key '" + key + "': an array of numbers or of strings is expected, not of " +
-                            std::string(toml::impl::node_type_friendly_names[static_cast<int>(e.type())]) + "s");
+      else
+        throw InputError(where + ": key '" + key + "': an array of numbers or of strings is expected, not of " +
+                         std::string(toml::impl::node_type_friendly_names[static_cast<int>(e.type())]) + "s");
     }
     if (!nums.empty() && !strs.empty())
       throw InputError(where + ": key '" + key + "': an array mixes numbers and strings");
@@ -253,11 +248,12 @@ Config Config::load(const std::string& path) {
   try {
     root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                     std::string(e.description()));
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) +
+                     ": TOML syntax error: " + std::string(e.description()));
   }
   Config c;
-  flatten(root, "", path, [&](const toml::node& n) { return node_line(n, path); }, c.entries_);
+  flatten(
+      root, "", path, [&](const toml::node& n) { return node_line(n, path); }, c.entries_);
   return c;
 }
 
@@ -265,7 +261,8 @@ void Config::set(const std::string& assignment) {
   const auto eq = assignment.find('=');
   const std::string key = eq == std::string::npos ? "" : assignment.substr(0, eq);
   if (eq == std::string::npos || !valid_key(key))
-    throw InputError("--set '" + text_cut(assignment) + "': expected key=value with a dotted key, e.g. --set task.psi=0.3");
+    throw InputError("--set '" + text_cut(assignment) +
+                     "': expected key=value with a dotted key, e.g. --set task.psi=0.3");
   const std::string text = assignment.substr(eq + 1);
   if (text.empty()) throw InputError("--set '" + text_cut(assignment) + "': the value is empty");
   const std::string origin = "--set " + text_cut(assignment);
@@ -293,7 +290,8 @@ void Config::set(const std::string& assignment) {
   toml::table wrapped;
   wrapped.insert_or_assign(key, *parsed.get("v"));
   // An inline table (--set 'task={psi=0}') flattens under the key; every part names this --set.
-  flatten(wrapped, "", "", [&](const toml::node&) -> std::string { return std::string(origin); }, flat);
+  flatten(
+      wrapped, "", "", [&](const toml::node&) -> std::string { return std::string(origin); }, flat);
   for (auto& [k, e] : flat) entries_[k] = std::move(e);
 }
 
@@ -327,8 +325,7 @@ Settings::Settings(const Schema& schema, const Config& given, const std::string&
       std::string msg = e.origin + ": unknown key '" + text_cut(key) + "'";
       if (const std::string owner = schema.foreign_owner(key); !owner.empty())
         msg += " (a key of " + owner + ", not of " + what + ")";
-      else if (const std::string near = schema.suggest(key); !near.empty())
-        msg += " (did you mean " + near + "?)";
+      else if (const std::string near = schema.suggest(key); !near.empty()) msg += " (did you mean " + near + "?)";
       problem(msg);
       continue;
     }
@@ -451,7 +448,8 @@ Value value_from_json(const nlohmann::json& j, const std::string& what) {
     if (numbers) return j.get<std::vector<double>>();
     if (texts) return j.get<std::vector<std::string>>();
   }
-  throw InputError(what + ": expected a config value (a boolean, number, string, or an array of numbers or of strings), got " +
+  throw InputError(what +
+                   ": expected a config value (a boolean, number, string, or an array of numbers or of strings), got " +
                    text_cut(j.dump()));
 }
 
@@ -510,12 +508,9 @@ std::string schema_toml(const Schema& s, const std::string& title) {
       section = top;
     }
     std::string line;
-    if (k.type == KeySpec::Type::Options)
-      line = "# " + k.name + ".<option> = ...";
-    else if (k.fallback)
-      line = k.name + " = " + value_text(*k.fallback);
-    else
-      line = "# " + k.name + " = ...";
+    if (k.type == KeySpec::Type::Options) line = "# " + k.name + ".<option> = ...";
+    else if (k.fallback) line = k.name + " = " + value_text(*k.fallback);
+    else line = "# " + k.name + " = ...";
     std::string note = k.unit.empty() ? "" : "[" + k.unit + "] ";
     note += k.expected() + ". " + k.meaning;
     if (!k.from.empty()) note += " (default: " + k.from + ")";
@@ -527,7 +522,10 @@ std::string schema_toml(const Schema& s, const std::string& title) {
 nlohmann::json schema_json(const Schema& s) {
   nlohmann::json keys = nlohmann::json::array();
   for (const KeySpec& k : s.keys()) {
-    nlohmann::json j = {{"key", k.name}, {"type", type_name(k.type)}, {"unit", k.unit}, {"expected", k.expected()},
+    nlohmann::json j = {{"key", k.name},
+                        {"type", type_name(k.type)},
+                        {"unit", k.unit},
+                        {"expected", k.expected()},
                         {"meaning", k.meaning}};
     if (k.fallback) j["default"] = value_json(*k.fallback);
     if (!k.from.empty()) j["default_from"] = k.from;

@@ -67,7 +67,7 @@ class Settings final : public KeySource {
   // the checks across keys (in the factories) know the keys, these settings where each came from.
   std::string blame(const std::string& msg) const;
 
-  const Value* get(const std::string& key) const;  // null for a key without a value
+  const Value* get(const std::string& key) const;    // null for a key without a value
   std::string origin(const std::string& key) const;  // "FILE:LINE", "--set ...", "default", the resolve origin
   // The entries of an option section (ipopt.<name> = value), by name.
   std::map<std::string, Value> options(const std::string& prefix) const;

@@ -36,13 +36,15 @@ class Collector final : public KeyVisitor {
   void texts(std::vector<std::string>& f, const Key& k) override { add(k, KeySpec::Type::Strings, f); }
   void number(std::optional<double>& f, const Key& k, const Range& r, const char* from) override {
     KeySpec& s = add(k, KeySpec::Type::Number, 0.0, r);
-    if (f) s.fallback = *f; else s.fallback.reset();
+    if (f) s.fallback = *f;
+    else s.fallback.reset();
     s.from = from;
   }
   void numbers(std::optional<std::vector<double>>& f, const Key& k, const Range& r, std::size_t size,
                const char* from) override {
     KeySpec& s = add(k, KeySpec::Type::Numbers, std::vector<double>{}, r);
-    if (f) s.fallback = *f; else s.fallback.reset();
+    if (f) s.fallback = *f;
+    else s.fallback.reset();
     s.size = size;
     s.from = from;
   }
@@ -215,8 +217,7 @@ void Schema::set_default(const std::string& key, Value v) {
     if (s.name == key) {
       if (std::holds_alternative<std::int64_t>(v) && s.type == KeySpec::Type::Number)
         v = static_cast<double>(std::get<std::int64_t>(v));
-      if (const std::string why = s.validate(v); !why.empty())
-        throw std::logic_error("default of " + key + ": " + why);
+      if (const std::string why = s.validate(v); !why.empty()) throw std::logic_error("default of " + key + ": " + why);
       s.fallback = std::move(v);
       return;
     }
@@ -243,8 +244,8 @@ const KeySpec* Schema::find(const std::string& name) const {
 
 const KeySpec* Schema::section_of(const std::string& name) const {
   for (const KeySpec& s : keys_)
-    if (s.type == KeySpec::Type::Options && name.size() > s.name.size() + 1 && name.compare(0, s.name.size(), s.name) == 0 &&
-        name[s.name.size()] == '.')
+    if (s.type == KeySpec::Type::Options && name.size() > s.name.size() + 1 &&
+        name.compare(0, s.name.size(), s.name) == 0 && name[s.name.size()] == '.')
       return &s;
   return nullptr;
 }

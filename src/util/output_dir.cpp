@@ -39,16 +39,16 @@ fs::path hidden_sibling(const fs::path& p, const char* tag) {
 // The handler may interrupt any code (malloc included) and run while another thread writes into
 // the directory, so it reads a fixed table and uses only async-signal-safe calls.
 
-constexpr int kSlots = 16;          // OutputDirs alive at once (threads of the tests); more: no cleanup
+constexpr int kSlots = 16;           // OutputDirs alive at once (threads of the tests); more: no cleanup
 constexpr std::size_t kPath = 4096;  // PATH_MAX; a longer path is not registered
 
 enum SlotState : int { kFree, kClaimed, kWriting, kCommitting, kCommitted };
 
 struct Slot {
   std::atomic<int> state{kFree};
-  char tmp[kPath];   // the temporary directory (while kWriting)
-  char old[kPath];   // the old results set aside by commit ("" if none; while kCommitted)
-  char dir[kPath];   // --out as given, for the message
+  char tmp[kPath];  // the temporary directory (while kWriting)
+  char old[kPath];  // the old results set aside by commit ("" if none; while kCommitted)
+  char dir[kPath];  // --out as given, for the message
 };
 Slot g_slots[kSlots];
 static_assert(std::atomic<int>::is_always_lock_free);
@@ -86,9 +86,11 @@ void remove_tree_signal_safe(int at, const char* name, int depth) {
     ssize_t n = 0;
     while ((n = getdents64(fd, buf, sizeof(buf))) > 0) {
       for (ssize_t off = 0; off < n;) {
-        const auto* d = reinterpret_cast<const struct dirent64*>(buf + off);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+        const auto* d =
+            reinterpret_cast<const struct dirent64*>(buf + off);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
         off += d->d_reclen;
-        if (std::strcmp(d->d_name, ".") != 0 && std::strcmp(d->d_name, "..") != 0) remove_tree_signal_safe(fd, d->d_name, depth + 1);
+        if (std::strcmp(d->d_name, ".") != 0 && std::strcmp(d->d_name, "..") != 0)
+          remove_tree_signal_safe(fd, d->d_name, depth + 1);
       }
     }
     if (unlinkat(at, name, AT_REMOVEDIR) == 0 || errno != ENOTEMPTY) break;
@@ -203,7 +205,9 @@ void output_dir_remove_stale(const std::string& parent, const std::string& name)
     if (f.size() < 2 || f.front() != '.' || dash == std::string::npos || dash + 1 == f.size()) continue;
     if (f.find_first_not_of("0123456789", dash + 1) != std::string::npos) continue;
     const std::string head = f.substr(0, dash);
-    const auto ends = [&](const char* tag, std::size_t n) { return head.size() > n + 1 && head.compare(head.size() - n, n, tag) == 0; };
+    const auto ends = [&](const char* tag, std::size_t n) {
+      return head.size() > n + 1 && head.compare(head.size() - n, n, tag) == 0;
+    };
     const bool partial = ends(".partial", 8), old = ends(".old", 4), tmp = ends(".tmp", 4);  // tmp: write_text_atomic's
     if (!partial && !old && !tmp) continue;
     const std::string stem = head.substr(1, head.size() - 1 - (partial ? 8 : 4));
@@ -316,7 +320,8 @@ std::string foreign_entry(const fs::path& dir) {
     for (const auto& e : fs::directory_iterator(dir, ec)) {
       const std::string ext = e.path().extension().string();
       const bool regular = e.symlink_status(ec).type() == fs::file_type::regular;
-      if (!(legacy && regular && (ext == ".csv" || ext == ".json" || ext == ".png"))) return e.path().filename().string();
+      if (!(legacy && regular && (ext == ".csv" || ext == ".json" || ext == ".png")))
+        return e.path().filename().string();
     }
   }
   if (ec) return "(unreadable: " + ec.message() + ")";
@@ -402,9 +407,10 @@ void output_dir_check(const std::string& dir, OutputKind kind) {
     std::error_code ec;
     if (ref.empty() && fs::is_empty(normal_path(dir), ec)) return;
     if (ref != path_real(dir))
-      throw InputError(what + (ref.empty() ? std::string(" is not empty and is not a reference written by sabench (no ") +
-                                                 kReferenceMarker + " file)"
-                                           : " is inside the committed reference '" + ref + "'") +
+      throw InputError(what +
+                       (ref.empty() ? std::string(" is not empty and is not a reference written by sabench (no ") +
+                                          kReferenceMarker + " file)"
+                                    : " is inside the committed reference '" + ref + "'") +
                        ": nothing was changed");
     return;
   }
@@ -508,7 +514,8 @@ void OutputDir::commit() {
     // running in another thread waits for them (kCommitting).
     const SignalsBlocked blocked;
     Slot* s = slot_ >= 0 ? &g_slots[slot_] : nullptr;
-    if (status_of(p, false, "--out '" + dir_ + "'").type() != fs::file_type::not_found) old = hidden_sibling(p, ".old-");
+    if (status_of(p, false, "--out '" + dir_ + "'").type() != fs::file_type::not_found)
+      old = hidden_sibling(p, ".old-");
     if (s && old.string().size() < kPath) std::memcpy(s->old, old.c_str(), old.string().size() + 1);
     if (s) s->state.store(kCommitting);
     ec.clear();

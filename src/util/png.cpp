@@ -12,9 +12,7 @@
 namespace sa {
 
 void png_write(const std::string& path, const Image& img) {
-  const auto fail = [&path](const std::string& why) {
-    throw RuntimeError("cannot write PNG '" + path + "': " + why);
-  };
+  const auto fail = [&path](const std::string& why) { throw RuntimeError("cannot write PNG '" + path + "': " + why); };
   if (img.width <= 0 || img.height <= 0 ||
       img.rgb.size() != static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 3)
     fail("image is " + std::to_string(img.width) + "x" + std::to_string(img.height) + " with " +

@@ -14,18 +14,19 @@ std::string format_duration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   const long t = std::lround(s);
   char buf[32];
-  if (t >= 3600)
-    std::snprintf(buf, sizeof(buf), "%ldh%02ldm", t / 3600, t / 60 % 60);
-  else if (t >= 60)
-    std::snprintf(buf, sizeof(buf), "%ldm%02lds", t / 60, t % 60);
-  else
-    std::snprintf(buf, sizeof(buf), "%lds", t);
+  if (t >= 3600) std::snprintf(buf, sizeof(buf), "%ldh%02ldm", t / 3600, t / 60 % 60);
+  else if (t >= 60) std::snprintf(buf, sizeof(buf), "%ldm%02lds", t / 60, t % 60);
+  else std::snprintf(buf, sizeof(buf), "%lds", t);
   return buf;
 }
 
 Progress::Progress(double total, std::string label, std::string unit, bool quiet)
-    : total_(total), label_(std::move(label)), unit_(std::move(unit)), quiet_(quiet || total <= 0),
-      tty_(isatty(STDERR_FILENO) != 0), start_(wall_s()) {}
+    : total_(total),
+      label_(std::move(label)),
+      unit_(std::move(unit)),
+      quiet_(quiet || total <= 0),
+      tty_(isatty(STDERR_FILENO) != 0),
+      start_(wall_s()) {}
 
 void Progress::update(double done, const std::string& detail) {
   done_ = done;
@@ -46,8 +47,7 @@ void Progress::draw(double done, const std::string& detail, bool last) {
   std::snprintf(count, sizeof(count), "%.0f/%.0f %s%s%s", done, total_, unit_.c_str(), detail.empty() ? "" : ", ",
                 detail.c_str());
   std::snprintf(timing, sizeof(timing), "%.3g %s/%s, elapsed %s, left %s", per_min ? 60 * rate : rate, unit_.c_str(),
-                per_min ? "min" : "s", format_duration(elapsed).c_str(),
-                left.c_str());
+                per_min ? "min" : "s", format_duration(elapsed).c_str(), left.c_str());
   if (tty_) {
     const int width = 24;
     std::string bar(static_cast<std::size_t>(std::clamp(done / total_, 0.0, 1.0) * width), '#');

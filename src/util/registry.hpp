@@ -25,7 +25,8 @@ class Registry {
       return std::string_view(a.name) < std::string_view(b.name);
     });
     if (at != defs.end() && std::string_view(at->name) == d.name) {
-      std::fprintf(stderr, "sabench: %s '%s' is registered twice (two definitions claim one name)\n", Def::kKind, d.name);
+      std::fprintf(stderr, "sabench: %s '%s' is registered twice (two definitions claim one name)\n", Def::kKind,
+                   d.name);
       std::abort();
     }
     defs.insert(at, d);

@@ -12,8 +12,8 @@ inline Mat3 so3_left_jacobian_inv(const Vec3& v) {
   const double t = v.norm();
   const Mat3 S = skew(v);
   // Series below 1e-4 rad: the closed form loses digits to cancellation.
-  const double c = t < 1e-4 ? 1.0 / 12.0 + t * t / 720.0
-                            : 1.0 / (t * t) - (1.0 + std::cos(t)) / (2.0 * t * std::sin(t));
+  const double c =
+      t < 1e-4 ? 1.0 / 12.0 + t * t / 720.0 : 1.0 / (t * t) - (1.0 + std::cos(t)) / (2.0 * t * std::sin(t));
   return Mat3::Identity() - 0.5 * S + c * S * S;
 }
 
@@ -46,8 +46,8 @@ struct EffOri final : Term {
   bool curvature(const EffFrame& f, Eigen::Ref<const VecX> w, Curvature& cv) const override {
     const Vec3 v = so3_log(f.R * g.transpose()), wv = w.head<3>();
     const double t = v.norm();
-    const double c = t < 1e-4 ? 1.0 / 12.0 + t * t / 720.0
-                              : 1.0 / (t * t) - (1.0 + std::cos(t)) / (2.0 * t * std::sin(t));
+    const double c =
+        t < 1e-4 ? 1.0 / 12.0 + t * t / 720.0 : 1.0 / (t * t) - (1.0 + std::cos(t)) / (2.0 * t * std::sin(t));
     const double k = so3_left_jacobian_inv_dc(t);
     const Mat3 A = so3_left_jacobian_inv(v), S = skew(v), S2 = S * S;
     const Jac3 Z = f.Jw(), J = A * Z;

@@ -15,7 +15,7 @@ namespace sa {
 
 struct MotionSmooth final : Term {
   std::array<Vec7, 3> prev{Vec7::Zero(), Vec7::Zero(), Vec7::Zero()};  // x_t, x_{t-1}, x_{t-2}
-  std::array<double, 3> omega{1e2, 1e1, 1.0};                           // EXOTica's example
+  std::array<double, 3> omega{1e2, 1e1, 1.0};                          // EXOTica's example
 
   // Shifts the window after a cycle whose command was x.
   void push(const Vec7& x) {
