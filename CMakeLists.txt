@@ -52,6 +52,8 @@ add_subdirectory(tests)
 # work on results rather than on a checkout come along; build, test, run and the rest do not.
 install(TARGETS sabench sabench-microbench sabench-ratios RUNTIME DESTINATION bin)
 install(DIRECTORY scenes/ DESTINATION share/sabench/scenes)
+# The committed reference, so that an installed `sabench compare FRESH` has its default reference.
+install(DIRECTORY results/ DESTINATION share/sabench/results)
 file(GLOB SABENCH_SWEEP_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.toml)
 install(FILES ${SABENCH_SWEEP_FILES} DESTINATION share/sabench/bench)
 install(PROGRAMS scripts/make-figures scripts/plot-bench scripts/spray-timing DESTINATION share/sabench/scripts)

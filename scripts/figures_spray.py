@@ -9,6 +9,7 @@ whose mechanism did not act says so instead of giving a verdict. Times are threa
 to the load of the shared cores) unless a column says wall; the paper's mean-variance is given on
 both clocks.
 """
+import base64
 import bisect
 import csv
 import json
@@ -16,8 +17,8 @@ import math
 import os
 import statistics
 import tomllib
+import zlib
 
-import matplotlib.image as mpimg
 import numpy as np
 
 from figure_style import log_axis, plt, save, series, US
@@ -54,6 +55,9 @@ FIGURE_KEYS = ("modulation.beta", "blending.arbitration", "solver.backend", "tas
                "task.avoid_radius", "modulation.beta_0", "blending.alpha_max", "modulation.sigma")
 TIMING_SWEEPS = ("fig7", "history")  # the sweeps whose figures plot timing.csv
 HISTORY_ROWS = 500  # rows of timing_by_points kept per run of the history sweep
+# Fig. 6's maps: the thickness grid of each setting's first seed (record.thickness), averaged into
+# cells of about MAP_CELL m and kept as micrometres, uint16 little-endian, zlib, base64 (a few kB a map).
+MAP_CELL = 0.01
 _data_cache = {}
 
 
@@ -89,12 +93,49 @@ def write_figure_data(sweep_dir, rs):
             # from a run's own files use every row). fig7 (469 points) keeps every row.
             step = max(1, -(-len(rows) // HISTORY_ROWS)) if os.path.basename(os.path.normpath(sweep_dir)) == "history" else 1
             e["timing_by_points"] = rows[::step] if step == 1 or rows[-1] in rows[::step] else rows[::step] + [rows[-1]]
+        first_seed = min(int(x["seed"]) for x in rs)
+        if int(r["seed"]) == first_seed and os.path.exists(os.path.join(run_dir, "thickness.csv")):
+            e["thickness"] = thickness_map(os.path.join(run_dir, "thickness.csv"))
         out[r["run"]] = e
     with open(os.path.join(sweep_dir, FIGURE_DATA), "w") as f:
         json.dump({"about": "what scripts/make-figures needs beyond runs.csv (figures_spray.py FIGURE_KEYS, TIMING_SWEEPS)",
                    "runs": out}, f, sort_keys=True)
         f.write("\n")
     _data_cache.pop(sweep_dir, None)
+
+
+def read_thickness_csv(path):
+    """thickness.csv (record.thickness): the grid's geometry, the target rectangle and h in mm, [v][u]."""
+    geo = {}
+    with open(path) as f:
+        for line in f:
+            if not line.startswith("#"):
+                break
+            words = line[1:].split()
+            if words and words[0] in ("grid", "target"):
+                geo.update({k: float(v) for k, v in (w.split("=") for w in words[1:])})
+    h = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
+    return geo, h
+
+
+def thickness_map(path):
+    """A run's thickness grid averaged into blocks of about MAP_CELL, for figure_data.json."""
+    geo, h = read_thickness_csv(path)
+    k = max(1, round(MAP_CELL / geo["du"]))
+    nv, nu = h.shape[0] // k, h.shape[1] // k
+    blocks = h[:nv * k, :nu * k].reshape(nv, k, nu, k).mean(axis=(1, 3))
+    um = np.clip(np.rint(blocks * 1e3), 0, 65535).astype("<u2")
+    return {"nu": nu, "nv": nv, "u0": geo["u0"], "v0": geo["v0"], "du": geo["du"] * k, "dv": geo["dv"] * k,
+            "target": [geo["u_min"], geo["u_max"], geo["v_min"], geo["v_max"]],
+            "h_um_u16_zlib_b64": base64.b64encode(zlib.compress(um.tobytes(), 9)).decode("ascii")}
+
+
+def map_of(m):
+    """A figure_data thickness map as (h in mm [v][u], extent, target)."""
+    h = np.frombuffer(zlib.decompress(base64.b64decode(m["h_um_u16_zlib_b64"])), dtype="<u2").reshape(m["nv"], m["nu"])
+    h = h / 1e3
+    extent = [m["u0"], m["u0"] + m["nu"] * m["du"], m["v0"], m["v0"] + m["nv"] * m["dv"]]
+    return h, extent, m["target"]
 
 
 def config(sweep_dir, r, dotted, default=None):
@@ -211,26 +252,65 @@ def fig6(rep, figdir):
                     f"overspray {mean_std([num(r, OVERSPRAY) for r in base])[0]:.3f} -> "
                     f"{mean_std([num(r, OVERSPRAY) for r in v])[0]:.3f}; {activity_text(v)}.")
     rep.add("")
-    shown = list(by.items())
+    fig6_maps(d, by, figdir)
+
+
+def fig6_maps(d, by, figdir):
+    """Each method's thickness map (its first seed) on one colour scale, then each method minus direct
+    control at the same seed (the same operator jitter) on one diverging scale: where the methods
+    differ, which six near-identical maps would not show."""
+    fd = figure_data(d)
+    shown = []
+    for m, v in by.items():
+        r = min(v, key=lambda r: int(r["seed"]))
+        mp = fd.get(r["run"], {}).get("thickness")
+        shown.append((m, r, map_of(mp) if mp else None))
+    base = next((x for x in shown if x[0] == "direct" and x[2] is not None), None)
+    diffs = [x for x in shown if base and x is not base and x[2] is not None and x[2][0].shape == base[2][0].shape]
     cols = min(3, len(shown))
-    nrow = math.ceil(len(shown) / cols)
-    fig, axes = plt.subplots(nrow, cols, figsize=(6 * cols, 4.8 * nrow), squeeze=False)
+    rows_t, rows_d = math.ceil(len(shown) / cols), math.ceil(len(diffs) / cols)
+    fig, axes = plt.subplots(rows_t + rows_d, cols, figsize=(6 * cols, 4.4 * (rows_t + rows_d)), squeeze=False,
+                             layout="constrained")
     for ax in axes.flat:
         ax.axis("off")
-    for ax, (m, v) in zip(axes.flat, shown):
-        r = min(v, key=lambda r: int(r["seed"]))
-        path = os.path.join(d, "runs", r["run"], "coverage.png")
-        if os.path.exists(path):
-            ax.imshow(mpimg.imread(path))
-        else:
-            ax.text(0.5, 0.5, "coverage map: in the run's coverage.png,\nnot in the summaries", ha="center",
-                    va="center", transform=ax.transAxes, fontsize=9)
+    h_max = max((x[2][0].max() for x in shown if x[2] is not None), default=1.0)
+    d_max = max((np.abs(x[2][0] - base[2][0]).max() for x in diffs), default=1.0) or 1.0
+
+    def outline(ax, target):
+        u0, u1, v0, v1 = target
+        ax.plot([u0, u1, u1, u0, u0], [v0, v0, v1, v1, v0], color="k", lw=0.8, ls="--")
+
+    im_t = im_d = None
+    for ax, (m, r, mp) in zip(axes.flat, shown):
         act = "" if acted(r) is None else (" (acted)" if acted(r) else " (did not act)")
-        ax.set_title(f"{m}{act}, seed {r['seed']}\ncoverage {num(r, COVERAGE):.3f}, overlap {num(r, OVERLAP):.3f}, "
-                     f"overspray {num(r, OVERSPRAY):.3f}", fontsize=9)
-    fig.suptitle("Fig. 6: sprayed thickness under every mode (each map: colour bar in mm, scale bar, legend)")
-    fig.tight_layout()
-    save(fig, os.path.join(figdir, "fig6.png"), dpi=110)
+        title = (f"{m}{act}, seed {r['seed']}\ncoverage {num(r, COVERAGE):.3f}, overlap {num(r, OVERLAP):.3f}, "
+                 f"overspray {num(r, OVERSPRAY):.3f}")
+        ax.set_title(title, fontsize=9)
+        if mp is None:
+            ax.text(0.5, 0.5, "no thickness map: the sweep ran without\nrecord.thickness (the run's coverage.png has it)",
+                    ha="center", va="center", transform=ax.transAxes, fontsize=9)
+            continue
+        h, extent, target = mp
+        ax.axis("on")
+        im_t = ax.imshow(h, origin="lower", extent=extent, cmap="viridis", vmin=0, vmax=h_max)
+        outline(ax, target)
+        ax.set_xlabel("u (m)", fontsize=8)
+        ax.set_ylabel("v (m)", fontsize=8)
+    for ax, (m, r, mp) in zip(axes.flat[rows_t * cols:], diffs):
+        h, extent, target = mp
+        ax.axis("on")
+        im_d = ax.imshow(h - base[2][0], origin="lower", extent=extent, cmap="RdBu_r", vmin=-d_max, vmax=d_max)
+        outline(ax, target)
+        ax.set_title(f"{m} minus direct control, seed {r['seed']}", fontsize=9)
+        ax.set_xlabel("u (m)", fontsize=8)
+        ax.set_ylabel("v (m)", fontsize=8)
+    if im_t is not None:
+        fig.colorbar(im_t, ax=list(axes[:rows_t].flat), shrink=0.6, label="thickness h (mm)")
+    if im_d is not None:
+        fig.colorbar(im_d, ax=list(axes[rows_t:].flat), shrink=0.6, label="difference to direct control (mm)")
+    fig.suptitle("Fig. 6: sprayed thickness under every mode (one scale; dashed: the target), and each mode minus "
+                 "direct control (one diverging scale)")
+    save(fig, os.path.join(figdir, "fig6.png"), dpi=100)
     plt.close(fig)
 
 

@@ -89,4 +89,33 @@ fi
 err=$("$sabench" spray "${short[@]}" --quiet --out "$tmp/q_spray" 2>&1 >/dev/null)
 [ -z "$err" ] && echo "ok: --quiet prints nothing" || { echo "FAIL: --quiet printed: $err"; failures=$((failures + 1)); }
 
+# --- the help as a person reads it: one value name (not CLI11's TEXT:FILE:FILE), no {false}, the
+# required options marked, an example and the files written in every subcommand's help.
+for c in spray grasp sweep reproduce compare merge render config; do
+  h=$("$sabench" "$c" --help 2>&1)
+  bad=$(grep -nE 'TEXT:|:FILE:|\{false\}|\{true\}|INT:INT|FLOAT:FLOAT' <<<"$h")
+  if [ -n "$bad" ] || ! grep -q '^Example' <<<"$h" || ! grep -qE '^Writes|Writes nothing|Writes the|Writes into' <<<"$h"; then
+    echo "FAIL: $c --help: artefacts '$bad' or no Example/Writes line"
+    failures=$((failures + 1))
+  else
+    echo "ok: $c --help names each value once and has an example and what it writes"
+  fi
+done
+for c in "sweep:file FILE REQUIRED" "compare:fresh DIR REQUIRED" "merge:--out PATH REQUIRED" "render:--out PATH REQUIRED" "spray:required unless --check"; do
+  "$sabench" "${c%%:*}" --help | grep -qF -- "${c#*:}" && echo "ok: ${c%%:*} --help marks '${c#*:}'" ||
+    { echo "FAIL: ${c%%:*} --help lacks '${c#*:}'"; failures=$((failures + 1)); }
+done
+
+# --- compare finds the committed reference from the data directory, whatever the working directory:
+# the committed results/ against itself (the default reference) matches.
+mkdir -p "$tmp/elsewhere"
+ref=$(cd "$here/.." && pwd)/results
+out=$(cd "$tmp/elsewhere" && "$sabench" compare "$ref" 2>&1)
+rc=$?
+if [ $rc -eq 0 ] && grep -q "against the reference .*/results:" <<<"$out"; then
+  echo "ok: compare outside the checkout takes the checkout's results/ as its reference"
+else
+  echo "FAIL: compare outside the checkout: exit $rc: $(head -3 <<<"$out")"; failures=$((failures + 1))
+fi
+
 [ "$failures" -eq 0 ] && echo "all CLI cases passed" || exit 1

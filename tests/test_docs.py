@@ -120,7 +120,7 @@ class Truth:
         tmp = tempfile.mkdtemp(prefix="sabench-docs-")
         try:
             small = ["--set", "operator.points=60", "--set", "operator.rows=2", "--quiet"]
-            jobs = [[self.sabench, "spray", "--mode", "constraint", *small, "--out", f"{tmp}/spray"],
+            jobs = [[self.sabench, "spray", "--mode", "constraint", *small, "--set", "record.thickness=true", "--out", f"{tmp}/spray"],
                     [self.sabench, "grasp", "--mode", "modulation", "--trials", "1", "--set", "task.objects=1",
                      "--set", "render.width=160", "--set", "render.height=120", "--quiet", "--out", f"{tmp}/grasp"]]
             with open(f"{tmp}/tiny.toml", "w") as f:

@@ -106,7 +106,7 @@ def main(sabench):
     tmp = tempfile.mkdtemp(prefix="sabench-fields-")
     try:
         small = ["--set", "operator.points=60", "--set", "operator.rows=2", "--quiet"]
-        run([sabench, "spray", "--mode", "constraint", *small, "--out", f"{tmp}/spray"])
+        run([sabench, "spray", "--mode", "constraint", *small, "--set", "record.thickness=true", "--out", f"{tmp}/spray"])
         run([sabench, "grasp", "--mode", "modulation", "--trials", "1", "--set", "task.objects=1",
              "--set", "render.enabled=false", "--quiet", "--out", f"{tmp}/grasp"])
         with open(f"{tmp}/tiny.toml", "w") as f:
@@ -132,6 +132,23 @@ def main(sabench):
             line = next((h for h in head if h.startswith(tag)), None)
             if line is None or not isinstance(json.loads(line[len(tag):]), dict):
                 fail(f"commands_1.csv: no '{tag.strip()}' line with a JSON object above the header")
+
+        # thickness.csv: the geometry lines, nv rows of nu cells, and its thickness adds up to the
+        # volume on the grid the run reports (sum h A).
+        with open(f"{tmp}/spray/thickness.csv") as f:
+            lines = f.read().splitlines()
+        geo = {k: float(v) for line in lines if line.startswith(("# grid ", "# target "))
+               for k, v in (w.split("=") for w in line.split()[2:])}
+        cells = [line.split(",") for line in lines if not line.startswith("#")]
+        if sorted(geo) != sorted(["nu", "nv", "u0", "v0", "du", "dv", "u_min", "u_max", "v_min", "v_max"]):
+            fail(f"thickness.csv: the '# grid' and '# target' lines give {sorted(geo)}")
+        elif len(cells) != geo["nv"] or any(len(c) != geo["nu"] for c in cells):
+            fail(f"thickness.csv: {len(cells)} rows, expected nv = {geo['nv']} rows of nu = {geo['nu']} cells")
+        else:
+            vol = sum(float(x) for c in cells for x in c) * 1e-3 * geo["du"] * geo["dv"]
+            want = json.load(open(f"{tmp}/spray/metrics.json"))["coverage"]["volume_on_grid_m3"]
+            if not abs(vol - want) <= 1e-3 * want:
+                fail(f"thickness.csv: sum h A = {vol} m^3, metrics.json coverage.volume_on_grid_m3 = {want}")
 
         # metrics.json: every field listed, every listed one written (a listed object: its fields).
         listed = {n for sec in ("Both experiments", "spray", "grasp") for t in page[sec] for n in t}

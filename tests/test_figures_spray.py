@@ -5,6 +5,7 @@ comparison whose mechanism did not act gives no verdict, and the matched-overlap
 skips runs whose mechanism did not act."""
 import os
 import sys
+import tempfile
 import unittest
 
 import numpy as np
@@ -85,6 +86,28 @@ class MatchedOverlap(unittest.TestCase):
         self.assertIs(a, front[2])
         self.assertIsNone(fs.at_overlap(front, 0.35, fs.OVERSPRAY))  # only across the run that did not act
         self.assertIsNone(fs.at_overlap(front, 0.05, fs.OVERSPRAY))  # beyond the front
+
+
+class ThicknessMap(unittest.TestCase):
+    """Fig. 6's maps as figure_data.json keeps them: thickness.csv averaged into blocks of about
+    MAP_CELL, to the micrometre, and read back."""
+
+    def test_round_trip_is_the_block_mean(self):
+        rng = np.random.default_rng(1)
+        h = rng.uniform(0, 4, size=(7, 9))  # mm, 5 mm cells: blocks of 2 x 2, the last row and column dropped
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "thickness.csv")
+            with open(path, "w") as f:
+                f.write("# grid nu=9 nv=7 u0=-0.02 v0=0.01 du=0.005 dv=0.005\n"
+                        "# target u_min=-0.01 u_max=0.01 v_min=0.015 v_max=0.03\n# thickness h in mm\n")
+                for row in h:
+                    f.write(",".join(f"{x:.4f}" for x in row) + "\n")
+            got, extent, target = fs.map_of(fs.thickness_map(path))
+        want = h[:6, :8].reshape(3, 2, 4, 2).mean(axis=(1, 3))
+        self.assertEqual(got.shape, (3, 4))
+        self.assertLess(np.abs(got - want).max(), 0.6e-3)  # rounded to 1 um
+        self.assertEqual(extent, [-0.02, -0.02 + 4 * 0.01, 0.01, 0.01 + 3 * 0.01])
+        self.assertEqual(target, [-0.01, 0.01, 0.015, 0.03])
 
 
 if __name__ == "__main__":

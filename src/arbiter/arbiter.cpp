@@ -7,11 +7,6 @@
 
 namespace sa {
 
-void modulation_params_keys(KeyVisitor& v) {
-  Modulation m;
-  modulation_keys(v, m);
-}
-
 Modulation modulation_params(const KeySource& s) {
   Modulation m;
   s.read([&](KeyVisitor& v) { modulation_keys(v, m); });

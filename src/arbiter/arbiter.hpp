@@ -8,6 +8,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -124,9 +125,38 @@ struct ArbiterDef {
   const char* acts = nullptr;
 };
 
-// The keys and params of an arbiter that reads only the modulation's (g_H's alpha_H at least).
-void modulation_params_keys(KeyVisitor& v);
+// The modulation's params (g_H's alpha_H, g_A's kernel), for an experiment that needs them itself.
 Modulation modulation_params(const KeySource& s);
+
+// An arbiter made from plain params, as a solver backend is from SolverParams: the modulation's
+// (every arbiter has g_H) and its own P, declared once by Keys. ArbiterDef's keys (the schema) and
+// make (one read of the checked settings through the same declaration) come from them, so a
+// factory sees values, never the settings. An arbiter without keys of its own takes NoParams.
+struct NoParams {};
+inline void no_keys(KeyVisitor& v, NoParams& p) {
+  (void)v;
+  (void)p;
+}
+template <class P, void (*Keys)(KeyVisitor&, P&), std::unique_ptr<Arbiter> (*Make)(const Modulation&, const P&)>
+ArbiterDef arbiter_def(const char* name, const char* meaning, std::vector<std::string> uses = {},
+                       std::vector<ArbiterDefault> defaults = {}, const char* acts = nullptr) {
+  const auto keys = [](KeyVisitor& v) {
+    Modulation m;
+    P p;
+    modulation_keys(v, m);
+    Keys(v, p);
+  };
+  const auto make = [](const KeySource& s) -> std::unique_ptr<Arbiter> {
+    Modulation m;
+    P p;
+    s.read([&](KeyVisitor& v) {
+      modulation_keys(v, m);
+      Keys(v, p);
+    });
+    return Make(m, p);
+  };
+  return {name, meaning, keys, make, std::move(uses), std::move(defaults), acts};
+}
 
 // Called once per arbiter by a namespace-scope initialiser in its own file (util/registry.hpp:
 // a second arbiter of the same name stops the program at start-up, naming it).

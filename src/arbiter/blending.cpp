@@ -85,22 +85,15 @@ class Blending final : public Arbiter {
   double c0_ = 0, c1_ = 1, alpha_max_ = 1;
 };
 
-const bool registered = arbiter_register({"blending",
-                                          "policy blending (Dragan & Srinivasa 2013): (1 - alpha) u_H + alpha u_A, "
-                                          "commands of one kind, alpha from the confidence",
-                                          [](KeyVisitor& v) {
-                                            modulation_params_keys(v);
-                                            BlendingParams p;
-                                            blending_keys(v, p);
-                                          },
-                                          [](const KeySource& s) -> std::unique_ptr<Arbiter> {
-                                            BlendingParams p;
-                                            s.read([&](KeyVisitor& v) { blending_keys(v, p); });
-                                            return std::make_unique<Blending>(modulation_params(s), p);
-                                          },
-                                          {},
-                                          {},
-                                          "alpha_nonzero_cycles_fraction"});
+std::unique_ptr<Arbiter> make_blending(const Modulation& m, const BlendingParams& p) {
+  return std::make_unique<Blending>(m, p);
+}
+
+const bool registered = arbiter_register(arbiter_def<BlendingParams, blending_keys, make_blending>(
+    "blending",
+    "policy blending (Dragan & Srinivasa 2013): (1 - alpha) u_H + alpha u_A, commands of one kind, alpha from the "
+    "confidence",
+    {}, {}, "alpha_nonzero_cycles_fraction"));
 
 }  // namespace
 

@@ -29,14 +29,13 @@ class Constrained final : public Arbiter {
   HistoryConstraint* rows_ = nullptr;
 };
 
-const bool registered = arbiter_register(
-    {"constraint",
-     "inequality constraints: u_t = g_H(h_t), e_{0:t} as constraint rows (eq. 14)",
-     modulation_params_keys,
-     [](const KeySource& s) -> std::unique_ptr<Arbiter> { return std::make_unique<Constrained>(modulation_params(s)); },
-     {"task.avoid_radius"},
-     {},
-     "constraint_active_cycles_fraction"});
+std::unique_ptr<Arbiter> make_constrained(const Modulation& m, const NoParams&) {
+  return std::make_unique<Constrained>(m);
+}
+
+const bool registered = arbiter_register(arbiter_def<NoParams, no_keys, make_constrained>(
+    "constraint", "inequality constraints: u_t = g_H(h_t), e_{0:t} as constraint rows (eq. 14)", {"task.avoid_radius"},
+    {}, "constraint_active_cycles_fraction"));
 
 }  // namespace
 

@@ -21,9 +21,10 @@ class Direct final : public Arbiter {
   Modulation mod_;
 };
 
-const bool registered = arbiter_register(
-    {"direct", "direct control: u_t = g_H(h_t)", modulation_params_keys,
-     [](const KeySource& s) -> std::unique_ptr<Arbiter> { return std::make_unique<Direct>(modulation_params(s)); }});
+std::unique_ptr<Arbiter> make_direct(const Modulation& m, const NoParams&) { return std::make_unique<Direct>(m); }
+
+const bool registered =
+    arbiter_register(arbiter_def<NoParams, no_keys, make_direct>("direct", "direct control: u_t = g_H(h_t)"));
 
 }  // namespace
 

@@ -67,22 +67,13 @@ class Hindsight final : public Arbiter {
   bool policy_rotation_;
 };
 
-const bool registered =
-    arbiter_register({"hindsight",
-                      "hindsight optimisation (Javdani et al. 2015/2018): u_t = u_H + sum_g p(g) u_A,g",
-                      [](KeyVisitor& v) {
-                        modulation_params_keys(v);
-                        HindsightParams p;
-                        hindsight_keys(v, p);
-                      },
-                      [](const KeySource& s) -> std::unique_ptr<Arbiter> {
-                        HindsightParams p;
-                        s.read([&](KeyVisitor& v) { hindsight_keys(v, p); });
-                        return std::make_unique<Hindsight>(modulation_params(s), p);
-                      },
-                      {},
-                      {},
-                      "gA_nonzero_cycles_fraction"});
+std::unique_ptr<Arbiter> make_hindsight(const Modulation& m, const HindsightParams& p) {
+  return std::make_unique<Hindsight>(m, p);
+}
+
+const bool registered = arbiter_register(arbiter_def<HindsightParams, hindsight_keys, make_hindsight>(
+    "hindsight", "hindsight optimisation (Javdani et al. 2015/2018): u_t = u_H + sum_g p(g) u_A,g", {}, {},
+    "gA_nonzero_cycles_fraction"));
 
 }  // namespace
 

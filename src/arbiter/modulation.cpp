@@ -23,19 +23,19 @@ class Modulating final : public Arbiter {
   Modulation mod_;
 };
 
-const bool registered = arbiter_register(
-    {"modulation",
-     "input modulation (eq. 3): u_t = g_H(h_t) + g_A(e_{0:t})",
-     modulation_params_keys,
-     [](const KeySource& s) -> std::unique_ptr<Arbiter> { return std::make_unique<Modulating>(modulation_params(s)); },
-     {"modulation.sigma", "modulation.cutoff", "modulation.beta_0"},
-     // The whole arm's clearance as a cost, where the task has it: the
-     // paper's "collision-free null-space motion ... by an additional cost
-     // term"; 1e3: a 1 cm violation of a bound costs as much as 8 cm of
-     // EffPos error. Off in the other modes, so that direct control stays
-     // the operator alone and the constraint mode its rows.
-     {{"task.rho.clearance", 1e3, "the paper's collision-free null-space cost"}},
-     "gA_nonzero_cycles_fraction"});
+std::unique_ptr<Arbiter> make_modulating(const Modulation& m, const NoParams&) {
+  return std::make_unique<Modulating>(m);
+}
+
+const bool registered = arbiter_register(arbiter_def<NoParams, no_keys, make_modulating>(
+    "modulation", "input modulation (eq. 3): u_t = g_H(h_t) + g_A(e_{0:t})",
+    {"modulation.sigma", "modulation.cutoff", "modulation.beta_0"},
+    // The whole arm's clearance as a cost, where the task has it: the
+    // paper's "collision-free null-space motion ... by an additional cost
+    // term"; 1e3: a 1 cm violation of a bound costs as much as 8 cm of
+    // EffPos error. Off in the other modes, so that direct control stays
+    // the operator alone and the constraint mode its rows.
+    {{"task.rho.clearance", 1e3, "the paper's collision-free null-space cost"}}, "gA_nonzero_cycles_fraction"));
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include "cli/common.hpp"
 #include "harness/atomic_file.hpp"
 #include "harness/compare.hpp"
+#include "util/data_dir.hpp"
 #include "util/error.hpp"
 #include "util/output_dir.hpp"
 
@@ -16,7 +17,7 @@ namespace sa {
 namespace {
 
 struct CompareArgs {
-  std::string fresh, ref = "results", report;
+  std::string fresh, ref, report;  // ref "": the data directory's results/
   CompareOptions o;
   bool update = false;
 };
@@ -28,7 +29,18 @@ void finite_check(double v, const char* option, double lo) {
                      std::to_string(lo));
 }
 
-void run_compare(const CompareArgs& a) {
+// The committed reference: results/ of sabench's data directory (util/data_dir.hpp), so that compare
+// finds it from any working directory, in a checkout's build or an installed copy.
+std::string default_reference() {
+  const std::string r = data_dir() + "/results";
+  if (!std::filesystem::is_directory(r))
+    throw InputError("compare: no reference given, and sabench's data directory " + data_dir() +
+                     " has no results/: give the reference root as the second argument");
+  return r;
+}
+
+void run_compare(CompareArgs a) {
+  if (a.ref.empty()) a.ref = default_reference();
   finite_check(a.o.rel_tol, "--rel-tol", 0);
   finite_check(a.o.timing_band, "--timing-band", 1);
   // Every path this writes is checked before anything is compared or written (exit 2 writes nothing).
@@ -60,8 +72,13 @@ namespace {
 void add_compare_command(CLI::App& app) {
   auto args = std::make_shared<CompareArgs>();
   CLI::App* cmd = app.add_subcommand("compare", "Compare a reproduce output with the committed reference (results/)");
-  cmd->add_option("fresh", args->fresh, "A reproduce output root (sabench reproduce --out DIR)")->required();
-  cmd->add_option("reference", args->ref, "The reference root")->capture_default_str();
+  cmd->add_option("fresh", args->fresh, "A reproduce output root (sabench reproduce --out DIR)")
+      ->required()
+      ->type_name("DIR");
+  cmd->add_option("reference", args->ref,
+                  "The reference root (default: results/ of sabench's data directory, the checkout or the "
+                  "installed share/sabench, whatever the working directory)")
+      ->type_name("DIR");
   cmd->add_option("--rel-tol", args->o.rel_tol,
                   "Relative tolerance for values (floating point of another CPU or build)")
       ->check(CLI::Range(0.0, 1.0))
@@ -73,6 +90,11 @@ void add_compare_command(CLI::App& app) {
                   "Also write the table to this Markdown file (.md; new, or a report sabench wrote)")
       ->check(path_arg(true));
   cmd->add_flag("--update", args->update, "Make the fresh run the reference (writes only the reference's files)");
+  cmd->footer(
+      "Examples:\n  sabench compare out/reproduce            (against the committed results/)\n"
+      "  sabench compare out/reproduce --report out/compare.md\n"
+      "Exit 0: the results match; 1: they differ (the table says where). Writes nothing unless --report or "
+      "--update.");
   cmd->callback([args] { run_compare(*args); });
 }
 

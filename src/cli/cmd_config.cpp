@@ -63,6 +63,9 @@ void add_config_command(CLI::App& app) {
   cmd->add_option("--format", args->format, "toml (a config file to start from) or json")
       ->check(CLI::IsMember({"toml", "json"}))
       ->capture_default_str();
+  cmd->footer(
+      "Examples:\n  sabench config spray > my.toml     (a config to start from: every key, commented)\n"
+      "  sabench config --modes --format json\nWrites nothing: prints to standard output.");
   cmd->callback([args] { run_config(*args); });
 }
 

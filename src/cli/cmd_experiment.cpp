@@ -1,6 +1,7 @@
 // sabench NAME for every registered experiment (episode/experiment.hpp): spray, grasp, ... One
 // shape for all: --mode, --trials and the experiment's own shorthands for config keys, the run
 // options, --video, --quiet and --check; the run itself is experiment_run's.
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -75,10 +76,18 @@ void add_experiment_command(CLI::App& app, const ExperimentDef& def) {
     if (f.excludes && added.count(f.excludes)) opt->excludes(added.at(f.excludes));
     added[f.flag] = opt;
   }
-  add_run_options(cmd, args->run, "Output directory", /*with_seed=*/true, /*out_optional=*/true);
+  add_run_options(cmd, args->run, "Output directory (required unless --check)", /*with_seed=*/true,
+                  /*out_optional=*/true);
   add_view_options(cmd, args->view);
   cmd->add_flag("--check", args->check,
                 "Check the configuration, the scene and everything a run needs; run and write nothing (exit 0 or 2)");
+  const std::string n = def.name;
+  std::string mode = default_of("mode");
+  mode.erase(std::remove(mode.begin(), mode.end(), '"'), mode.end());
+  cmd->footer("Examples:\n  sabench " + n + " --mode " + mode + " --out out/" + n + "-1\n  sabench " + n +
+              " --config my.toml --set run.trials=3 --check\n  sabench config " + n +
+              "    (every key with its default)\nWrites into --out: " + def.writes +
+              " (every field and column: docs/fields.md)");
   cmd->callback([args, &def] { run_experiment(def, *args); });
 }
 

@@ -42,9 +42,13 @@ void add_merge_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("merge", "Join the output directories of a sweep's shards into one");
   cmd->add_option("dirs", args->inputs, "Shard output directories (sabench sweep --shard I/N --out DIR)")
       ->required()
-      ->check(path_arg(false));
+      ->check(path_arg(false))
+      ->type_name("DIR");
   cmd->add_option("--out", args->out, "Merged output directory")->required()->check(path_arg(true));
   cmd->add_flag("--allow-incomplete", args->allow_incomplete, "Exit 0 even if some runs are missing");
+  cmd->footer(
+      "Example:\n  sabench merge out/fig4-a out/fig4-b --out out/fig4\nWrites into --out: the runs of every "
+      "shard and the sweep's tables and summaries, as one sabench sweep would.");
   cmd->callback([args] { run_merge(*args); });
 }
 

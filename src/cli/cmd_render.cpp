@@ -88,6 +88,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--width", args->width, "Image width in pixels (1 to 1920)")->check(int_arg(1, 1920));
   cmd->add_option("--height", args->height, "Image height in pixels (1 to 1080)")->check(int_arg(1, 1080));
   add_run_options(cmd, args->run, "Output PNG file", /*with_seed=*/false);
+  cmd->footer("Example:\n  sabench render --scene spray --camera overview --out spray.png\nWrites the PNG file --out.");
   cmd->callback([args] { run_render(*args); });
 }
 

@@ -123,6 +123,10 @@ void add_reproduce_command(CLI::App& app) {
       ->check(path_arg(true));
   cmd->add_flag("--fresh", args->fresh, "Discard earlier results of the sweeps first");
   cmd->add_flag("!--no-figures", args->figures, "Skip scripts/make-figures");
+  cmd->footer(
+      "Examples:\n  sabench reproduce --quick     (about a minute)\n  sabench reproduce             (the main job's "
+      "sweeps, about 30 minutes on 2 cores)\nWrites into --out: one folder per sweep of bench/ (as sabench sweep), "
+      "figures/ and REPORT.md (open it first); then: sabench compare OUT.");
   cmd->callback([args] { run_reproduce(*args); });
 }
 

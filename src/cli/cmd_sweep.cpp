@@ -93,7 +93,8 @@ void add_sweep_command(CLI::App& app) {
                   "At most this many runs at a time, whatever --jobs or the sweep file say (e.g. a batch job's CPUs)")
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--shard", args->shard,
-                  "Run only slice I of N (I from 1), e.g. --shard 2/4; join with sabench merge (default 1/1: all)");
+                  "Run only slice I of N (I from 1), e.g. --shard 2/4; join with sabench merge (default 1/1: all)")
+      ->type_name("I/N");
   cmd->add_option("--out", args->out, "Output directory (default out/NAME, out/quick/NAME with --quick)")
       ->check(path_arg(true));
   cmd->add_flag("--quick", args->quick, "Apply the sweep file's [quick] overrides (a small version of the sweep)");
@@ -101,6 +102,11 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
   cmd->add_flag("--video", args->video,
                 "The first seed's run of each setting records video.mp4 into its run directory");
+  cmd->footer(
+      "Examples:\n  sabench sweep bench/fig6.toml --quick\n  sabench sweep bench/fig4.toml --shard 1/2 --out "
+      "out/fig4-a\nWrites into --out: runs/ID/ (each run's own files), runs.csv and runs_timing.csv (one row a "
+      "run), summary.json, summary_timing.json, figure_data.json and logs/ (every field: docs/fields.md). "
+      "Rerun the same command to resume.\nExit 0: every run finished; 1: some runs failed (kept, rerun to retry).");
   cmd->callback([args] { run_sweep(*args); });
 }
 

@@ -9,19 +9,83 @@
 
 namespace sa {
 
+namespace {
+
+class HelpFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_name(const CLI::Option* o, bool positional) const override {
+    if (positional) return o->get_name(true, false);
+    std::vector<std::string> names;
+    for (const std::string& s : o->get_snames()) names.push_back("-" + s);
+    for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
+    return out;
+  }
+  std::string make_option_opts(const CLI::Option* o) const override {
+    std::string out;
+    if (o->get_type_size() != 0) {
+      out += " " + value_name(o->get_type_name());
+      if (!o->get_default_str().empty()) out += "=" + o->get_default_str();
+      if (o->get_expected_max() == CLI::detail::expected_max_vector_size) out += " ...";
+    }
+    if (o->get_required()) out += " REQUIRED";
+    if (!o->get_excludes().empty()) {
+      out += " (not with";
+      for (const CLI::Option* x : o->get_excludes()) out += " " + x->get_name();
+      out += ")";
+    }
+    return out;
+  }
+
+ private:
+  // CLI11 joins the type and each validator's name with ':' ("TEXT:FILE:FILE", "INT:INT in [1 - 9]"):
+  // the most specific part once.
+  static std::string value_name(const std::string& full) {
+    std::vector<std::string> parts;
+    std::size_t b = 0;
+    // ':' inside a choice list or a range is part of it.
+    for (std::size_t i = 0, depth = 0; i <= full.size(); ++i) {
+      if (i < full.size() && (full[i] == '{' || full[i] == '[')) ++depth;
+      if (i < full.size() && (full[i] == '}' || full[i] == ']') && depth > 0) --depth;
+      if (i == full.size() || (full[i] == ':' && depth == 0)) {
+        std::string part = full.substr(b, i - b);
+        if (!part.empty() && std::find(parts.begin(), parts.end(), part) == parts.end()) parts.push_back(part);
+        b = i + 1;
+      }
+    }
+    std::string out;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      const bool refined = i + 1 < parts.size() && (parts[i] == "TEXT" || parts[i + 1].rfind(parts[i], 0) == 0);
+      if (!refined) out += (out.empty() ? "" : ":") + parts[i];
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+std::shared_ptr<CLI::Formatter> help_formatter() {
+  auto f = std::make_shared<HelpFormatter>();
+  f->column_width(32);
+  return f;
+}
+
 void add_run_options(CLI::App* cmd, RunOptions& o, const std::string& out_help, bool with_seed, bool out_optional) {
   cmd->add_option("--config", o.config, "TOML config file")
       ->check(path_arg(false))
       ->check(CLI::ExistingFile)
       ->check(regular_file_arg());
   cmd->add_option(
-      "--set", o.sets,
-      "Override a config key: --set dotted.key=value (repeatable; sabench config lists every key with its default)");
+         "--set", o.sets,
+         "Override a config key: --set dotted.key=value (repeatable; sabench config lists every key with its default)")
+      ->type_name("KEY=VALUE");
   CLI::Option* out = cmd->add_option("--out", o.out, out_help)->check(path_arg(true));
   if (!out_optional) out->required();
   if (with_seed)
     cmd->add_option_function<std::string>(
-        "--seed", [&o](const std::string& s) { o.seed = seed_parse(s); }, "Random seed, 0 to 2^64 - 1 (default 1)");
+           "--seed", [&o](const std::string& s) { o.seed = seed_parse(s); }, "Random seed, 0 to 2^64 - 1 (default 1)")
+        ->type_name("INT");
 }
 
 void add_view_options(CLI::App* cmd, RunView& v) {

@@ -1,6 +1,7 @@
 #pragma once
 // Options shared by every sabench subcommand that runs something.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,11 @@ void add_run_options(CLI::App* cmd, RunOptions& o, const std::string& out_help, 
 
 // --video FILE.mp4 and --quiet of the experiment subcommands.
 void add_view_options(CLI::App* cmd, RunView& v);
+
+// The help's layout (main sets it before any subcommand is added; they inherit it): an option's
+// value named once (FILE, not CLI11's TEXT:FILE:FILE), a flag without CLI11's {false}, and
+// REQUIRED where an option must be given.
+std::shared_ptr<CLI::Formatter> help_formatter();
 
 // The config file (if any) with the --set overrides applied.
 Config load_config(const RunOptions& o);

@@ -34,6 +34,7 @@ int main(int argc, char** argv) try {
 
   CLI::App app{"sabench: benchmark harness for shared autonomy (Mower et al., RO-MAN 2019)"};
   app.require_subcommand(1);
+  app.formatter(sa::help_formatter());
   app.set_version_flag(
       "--version", [] { return sa::version_text(); },
       "Print the version, git revision and library versions, then exit");

@@ -147,6 +147,8 @@ struct ExperimentDef {
   // The config a run takes, from the one given (null: as given): grasping's replay adds the keys
   // its command log was recorded under.
   Config (*given)(const Config& c) = nullptr;
+  // The files a run writes into --out, for the subcommand's help (docs/fields.md has their fields).
+  const char* writes = "metrics.json";
 };
 
 // Every registered experiment, by name; null if none is named so.

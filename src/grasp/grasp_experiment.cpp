@@ -484,7 +484,9 @@ const bool registered = Registry<ExperimentDef>::add(
        false,
        "--log"}},
      // A replay runs under the config its command log was recorded with, for the keys not given now.
-     replay_config});
+     replay_config,
+     "metrics.json, trial_<n>.csv (one row a cycle), commands_<n>.csv (the operator's commands, replayable "
+     "with --log) and scene.png"});
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -26,6 +27,25 @@ SprayGrid::SprayGrid(const Rect& r, double cell) {
   dv = (r.v_max - r.v_min) / nv;
   h.assign(static_cast<size_t>(nu) * nv, 0.0);
   passes.assign(h.size(), 0);
+}
+
+std::string thickness_csv(const SprayGrid& g, const Rect& target) {
+  std::string out;
+  out.reserve(static_cast<std::size_t>(g.nu) * g.nv * 8 + 256);
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "# grid nu=%d nv=%d u0=%.9g v0=%.9g du=%.9g dv=%.9g\n", g.nu, g.nv, g.u0, g.v0, g.du,
+                g.dv);
+  out += buf;
+  std::snprintf(buf, sizeof buf, "# target u_min=%.9g u_max=%.9g v_min=%.9g v_max=%.9g\n", target.u_min, target.u_max,
+                target.v_min, target.v_max);
+  out += buf;
+  out += "# thickness h in mm per cell: row j (v from v0 up), column i (u from u0)\n";
+  for (int j = 0; j < g.nv; ++j)
+    for (int i = 0; i < g.nu; ++i) {
+      std::snprintf(buf, sizeof buf, "%.4f%c", g.h[g.index(i, j)] * 1e3, i + 1 < g.nu ? ',' : '\n');
+      out += buf;
+    }
+  return out;
 }
 
 void deposition_keys(KeyVisitor& v, DepositionParams& p) {

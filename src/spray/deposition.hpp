@@ -42,6 +42,11 @@ struct DepositionParams {
 // deposition.cell, deposition.flow, deposition.sigma_ratio.
 void deposition_keys(KeyVisitor& v, DepositionParams& p);
 
+// The grid as thickness.csv (docs/fields.md): '#' lines with the grid's and the target's geometry,
+// then one row per v cell from v0 up, one column per u cell, thickness in mm to 0.1 um. What the
+// difference maps of Fig. 6 are made from (record.thickness).
+std::string thickness_csv(const SprayGrid& g, const Rect& target);
+
 class Deposition {
  public:
   Deposition(const Wall& wall, double psi, const DepositionParams& p = {});

@@ -26,6 +26,8 @@ void spray_keys(KeyVisitor& v, SprayParams& p) {
   v.number(p.image_h_max,
            {"coverage.image_h_max", "m", "thickness at the top of coverage.png's colour scale, 0 = the maximum"},
            kNonNegative);
+  // Off by default: about 340 kB a run, which only Fig. 6's difference maps need.
+  v.flag(p.thickness_csv, {"record.thickness", "", "write thickness.csv: the sprayed thickness of every grid cell"});
 }
 
 Schema spray_schema() {
@@ -247,6 +249,7 @@ class SprayRun final : public ExperimentJob {
     img_opt.h_max = p_.image_h_max;
     png_write(out.file("coverage.png"),
               coverage_image(job.env.deposition().grid(), wall_.target, input_uv, sprayed_uv, img_opt));
+    if (p_.thickness_csv) write_text(out.file("thickness.csv"), thickness_csv(job.env.deposition().grid(), wall_.target));
     if (p_.common.render.enabled)
       png_write(out.file("scene.png"), renderer->render(job.env.forward(), p_.common.render.camera));
     return job.rec.csv(/*timing=*/false);
@@ -339,11 +342,17 @@ std::string spray_summary(const nlohmann::json& m, const std::string& out) {
 }
 
 const bool registered =
-    Registry<ExperimentDef>::add({"spray", "Run one spraying job (paper Fig. 5-7)", spray_schema,
+    Registry<ExperimentDef>::add({"spray",
+                                  "Run one spraying job (paper Fig. 5-7)",
+                                  spray_schema,
                                   [](Settings& s, std::uint64_t seed, bool) -> std::unique_ptr<ExperimentJob> {
                                     return std::make_unique<SprayRun>(s, seed);
                                   },
-                                  spray_summary});
+                                  spray_summary,
+                                  {},
+                                  nullptr,
+                                  "metrics.json, cycles.csv (one row a cycle), timing.csv (every trial's cycles), "
+                                  "coverage.png, scene.png and, with record.thickness, thickness.csv"});
 
 }  // namespace
 

@@ -31,17 +31,10 @@ class Hold final : public Arbiter {
   HoldParams p_;
 };
 
-const bool registered = arbiter_register({"hold", "the test arbiter (tests/plugin): u_t = hold.share g_H(h_t)",
-                                          [](KeyVisitor& v) {
-                                            modulation_params_keys(v);
-                                            HoldParams p;
-                                            hold_keys(v, p);
-                                          },
-                                          [](const KeySource& s) -> std::unique_ptr<Arbiter> {
-                                            HoldParams p;
-                                            s.read([&](KeyVisitor& v) { hold_keys(v, p); });
-                                            return std::make_unique<Hold>(modulation_params(s), p);
-                                          }});
+std::unique_ptr<Arbiter> make_hold(const Modulation& m, const HoldParams& p) { return std::make_unique<Hold>(m, p); }
+
+const bool registered = arbiter_register(arbiter_def<HoldParams, hold_keys, make_hold>(
+    "hold", "the test arbiter (tests/plugin): u_t = hold.share g_H(h_t)"));
 
 }  // namespace
 
