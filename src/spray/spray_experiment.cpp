@@ -249,7 +249,8 @@ class SprayRun final : public ExperimentJob {
     img_opt.h_max = p_.image_h_max;
     png_write(out.file("coverage.png"),
               coverage_image(job.env.deposition().grid(), wall_.target, input_uv, sprayed_uv, img_opt));
-    if (p_.thickness_csv) write_text(out.file("thickness.csv"), thickness_csv(job.env.deposition().grid(), wall_.target));
+    if (p_.thickness_csv)
+      write_text(out.file("thickness.csv"), thickness_csv(job.env.deposition().grid(), wall_.target));
     if (p_.common.render.enabled)
       png_write(out.file("scene.png"), renderer->render(job.env.forward(), p_.common.render.camera));
     return job.rec.csv(/*timing=*/false);

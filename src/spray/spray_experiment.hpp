@@ -29,7 +29,7 @@ struct SprayParams {
   SprayTaskParams task;  // task.*, history.*
   DepositionParams dep;
   CoverageParams cov;
-  double image_h_max = 0;  // m, the coverage map's colour scale (0: the grid's maximum)
+  double image_h_max = 0;      // m, the coverage map's colour scale (0: the grid's maximum)
   bool thickness_csv = false;  // record.thickness
 };
 void spray_keys(KeyVisitor& v, SprayParams& p);
