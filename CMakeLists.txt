@@ -41,8 +41,29 @@ set(SABENCH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-co
 add_compile_options(-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=)
 file(WRITE ${PROJECT_BINARY_DIR}/sabench-source-dir "${PROJECT_SOURCE_DIR}\n")
 
+# The Python package (python/, docs/python.md): pybind11 and Python's headers from Debian
+# (pybind11-dev, python3-dev), with Debian's interpreter, which has numpy and pandas.
+option(SABENCH_PYTHON "Build the Python package (python/)" ON)
+if(SABENCH_PYTHON)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python of the package and its tests")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    message(STATUS "Python package: ${Python3_EXECUTABLE} ${Python3_VERSION}, pybind11 ${pybind11_VERSION}")
+  else()
+    message(WARNING "The Python package is skipped: pybind11 (pybind11-dev) or Python's headers (python3-dev) "
+                    "were not found; scripts/install-deps installs them (or -DSABENCH_PYTHON=OFF)")
+    set(SABENCH_PYTHON OFF)
+  endif()
+endif()
+
 add_subdirectory(src)
 add_subdirectory(bench)
+if(SABENCH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

@@ -81,3 +81,19 @@ set_tests_properties(fields PROPERTIES TIMEOUT 600)
 # An installed copy (cmake --install into a temporary prefix) runs from elsewhere with its own data.
 add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install PROPERTIES TIMEOUT 120)
+
+# The Python package (python/, docs/python.md), with Debian's interpreter and pytest: small runs
+# with their metrics checked, both seats of the environment, a Python arbiter, load(); and every
+# Python example of docs/python.md run as it is written.
+if(SABENCH_PYTHON)
+  add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME python_docs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_docs.py
+                                    ${PROJECT_SOURCE_DIR}/docs/python.md)
+  set_tests_properties(python python_docs PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python" TIMEOUT 300)
+endif()
+if(SABENCH_PYTHON)
+  # The Python arbiter's overhead benchmark, small: it runs and both modes give one trajectory.
+  add_test(NAME python_bench COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/python/bench_arbiter.py
+                                     --points 40 --repeats 1)
+  set_tests_properties(python_bench PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()

@@ -68,6 +68,27 @@ set -e
 [ -z "$(ls -A empty)" ] || fail "make-figures wrote into an empty root it refused"
 echo "ok: the installed scripts run (make-figures found bench/paper.toml and figure_style.py)"
 
+# The Python package, where it was built (SABENCH_PYTHON): imported from the prefix, from
+# elsewhere, it finds the prefix's scenes and runs a small job; its module names no build path.
+pkg=$prefix/lib/python3/site-packages
+if [ -f "$build/python/sabench/__init__.py" ]; then
+  [ -f "$pkg/sabench/__init__.py" ] && ls "$pkg"/sabench/_sabench*.so >/dev/null 2>&1 ||
+    fail "cmake --install did not install the Python package into $pkg/sabench"
+  strip --strip-debug -o "$tmp/stripped" "$pkg"/sabench/_sabench*.so
+  if strings "$tmp/stripped" | grep -F -e "$src" -e "$build"; then
+    fail "the installed Python module holds a path of the checkout ($src) or the build tree ($build)"
+  fi
+  out=$(env -u SABENCH_DATA_DIR PYTHONPATH="$pkg" /usr/bin/python3 -c '
+import os, sabench
+r = sabench.run("spray", {"mode": "modulation", "operator.points": 20, "operator.rows": 1,
+                          "run.approach_cycles": 5, "render.enabled": False})
+print(sabench.__file__, os.environ["SABENCH_DATA_DIR"], r.metrics["completed"], len(r.cycles))') ||
+    fail "the installed Python package did not import and run from $work"
+  grep -qF "$pkg/sabench/__init__.py $data True" <<<"$out" ||
+    fail "the installed Python package should be imported from $pkg with the data in $data: $out"
+  echo "ok: the installed Python package imports from the prefix and runs with its data"
+fi
+
 # Relocatable: the data is found relative to the binary, wherever the prefix is.
 mv "$prefix" "$tmp/moved"
 "$tmp/moved/bin/sabench" render --scene grasp --camera overview --width 32 --height 24 --out moved.png >/dev/null ||

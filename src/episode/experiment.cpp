@@ -135,6 +135,7 @@ ExperimentResult experiment_run(const ExperimentDef& def, Settings& s, std::uint
     bar.update((i + 1) * cycles);
     if (i == 0) video.close();
     trajectories += job->after(i, *trial, out, renderer.get());
+    if (view.on_trial) view.on_trial(i, *trial);
   }
   bar.finish();
   ExperimentResult r{job->finish(out, renderer.get()), job->failure()};

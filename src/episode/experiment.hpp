@@ -40,11 +40,15 @@ struct CommonParams {
 };
 void common_keys(KeyVisitor& v, CommonParams& p);
 
+class ExperimentTrial;
+
 // What a run shows and records besides its results (command-line flags, not config keys: they
 // change no result).
 struct RunView {
   bool progress = false;  // progress on stderr (util/progress.hpp)
   std::string video;      // FILE.mp4: a video of the (first) episode at 25 frames per simulated second
+  // After each trial's files: the trial (its record, in memory), e.g. for the Python package.
+  std::function<void(int i, const ExperimentTrial& t)> on_trial = {};
 };
 
 // The video of an episode: a frame from the render camera every 1/25 s of simulated time, with
@@ -91,6 +95,8 @@ class ExperimentTrial {
   // For the video, after a cycle's physics: the simulated state and the experiment's markers.
   virtual const mjData* data() const = 0;
   virtual std::vector<Marker> markers() const { return {}; }
+  // The trial's per-cycle record (its cycles.csv or trial_<n>.csv).
+  virtual const Recorder& recorder() const = 0;
 };
 
 // One run of an experiment: the scene and the params, read once from the settings, its trials

@@ -240,12 +240,13 @@ void prediction_summary(const Recorder& rec, nlohmann::json& out) {
 GraspTrial::GraspTrial(const GraspSetup& g, const Settings& s, std::uint64_t seed)
     : GraspTrial(g, s, command_source_make(g.p.source, g.p.op, g.scene, g.order, g.p.common.dt, seed, g.op)) {}
 
-GraspTrial::GraspTrial(const GraspSetup& g, const Settings& s, std::unique_ptr<CommandSource> src)
+GraspTrial::GraspTrial(const GraspSetup& g, const Settings& s, std::unique_ptr<CommandSource> src,
+                       std::unique_ptr<Arbiter> arb)
     : env(g.m.get(), g.arm, g.scene, g.order, g.p.env, g.p.common.dt),
       source(std::move(src)),
       op(env, *source, g.p.source.gain),
       task(env, g.p.task),
-      arbiter(arbiter_make(g.p.common.mode, s)),
+      arbiter(arb ? std::move(arb) : arbiter_make(g.p.common.mode, s)),
       solver(solver_make(g.p.common.solver)),
       rec(env, op, task),
       episode(env, op, *arbiter, task, *solver, rec) {
@@ -357,6 +358,7 @@ class GraspTrialRun final : public ExperimentTrial {
       : trial(g, s, seed), i_(i), seed_(seed) {}
   void run(const std::function<void(const Cycle&)>& on_cycle) override { result = trial.run(i_ + 1, seed_, on_cycle); }
   const mjData* data() const override { return trial.env.data(); }
+  const Recorder& recorder() const override { return trial.rec; }
 
   GraspTrial trial;
   TrialResult result;

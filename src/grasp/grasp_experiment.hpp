@@ -106,8 +106,10 @@ struct GraspTrial {
   OperatorParams op_params;  // for the trial's floor (v_max, the waits)
 
   GraspTrial(const GraspSetup& g, const Settings& s, std::uint64_t seed);
-  // With a command source of the caller's (a scripted one, in tests).
-  GraspTrial(const GraspSetup& g, const Settings& s, std::unique_ptr<CommandSource> src);
+  // With a command source of the caller's (a scripted one, in tests, a Python pilot), and an arbiter
+  // of the caller's instead of the mode's (null: the mode's; the Python environment's arbiter seat).
+  GraspTrial(const GraspSetup& g, const Settings& s, std::unique_ptr<CommandSource> src,
+             std::unique_ptr<Arbiter> arb = nullptr);
   // on_cycle as Episode::run's.
   TrialResult run(int trial, std::uint64_t seed, const std::function<void(const Cycle&)>& on_cycle = {});
 };

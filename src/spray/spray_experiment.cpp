@@ -97,6 +97,7 @@ class SprayTrial final : public ExperimentTrial {
 
   void run(const std::function<void(const Cycle&)>& on_cycle) override { end = episode.run({}, on_cycle); }
   const mjData* data() const override { return env.data(); }
+  const Recorder& recorder() const override { return rec; }
   std::vector<Marker> markers() const override {
     return coverage_markers(env.deposition().grid(), env.wall(), 0.025, h_video_);
   }

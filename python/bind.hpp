@@ -1,0 +1,30 @@
+#pragma once
+// The Python module _sabench (python/sabench/ wraps it; docs/python.md): what the binding files
+// share. One file a concept: module.cpp (run, the experiments, the errors), arbiter.cpp (an arbiter
+// written in Python), env.cpp (the environment's two seats).
+#include <cstdint>
+#include <string>
+
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>  // in every file of the module: one set of type casters (ODR)
+
+#include "util/config.hpp"
+
+namespace sa::py {
+
+namespace pyb = pybind11;
+
+// A config dict as the keys a TOML config or --set gives: {"task.objects": 1} and
+// {"task": {"objects": 1}} are one key; each key's origin is "config['KEY']" (InputError messages
+// name it so). InputError for a value that is no config value (None, a dict in a list, a mixed list).
+Config config_from_dict(const pyb::dict& d);
+// The settings of experiment `name` from a config dict, checked against a schema made now (so that
+// an arbiter registered from Python since is a value of `mode`). The schema is kept by the caller.
+Settings settings_make(const std::string& name, const Schema& schema, const pyb::dict& config);
+// The experiment's schema with every arbiter registered now.
+Schema schema_make(const std::string& name);
+
+void bind_arbiter(pyb::module_& m);
+void bind_env(pyb::module_& m);
+
+}  // namespace sa::py

@@ -1,0 +1,51 @@
+// The Python module _sabench: sabench.run's engine, the experiments and their schemas, and the
+// errors (python/sabench/__init__.py is the package a user imports; docs/python.md).
+#include <string>
+#include <vector>
+
+#include "bind.hpp"
+#include "episode/experiment.hpp"
+#include "util/build_info.hpp"
+#include "util/error.hpp"
+
+namespace sa::py {
+
+namespace {
+
+// One run of experiment `name` (experiment_run: the lifecycle of `sabench NAME`) into out_dir;
+// returns the metrics (as JSON text) and each trial's per-cycle record (its CSV text, kept in
+// memory as the trial ends: the same text as the run's cycles.csv / trial_<n>.csv).
+pyb::tuple run(const std::string& name, const pyb::dict& config, std::uint64_t seed, const std::string& out_dir,
+               bool progress) {
+  const Schema schema = schema_make(name);
+  Settings s = settings_make(name, schema, config);
+  std::vector<std::string> records;
+  RunView view;
+  view.progress = progress;
+  view.on_trial = [&](int, const ExperimentTrial& t) { records.push_back(t.recorder().csv()); };
+  const ExperimentResult r = experiment_run(name, s, seed, out_dir, false, view);
+  return pyb::make_tuple(r.metrics.dump(), records, r.failure);
+}
+
+}  // namespace
+
+}  // namespace sa::py
+
+PYBIND11_MODULE(_sabench, m) {
+  namespace py = sa::py;
+  m.doc() = "sabench's C++ core (use the package sabench)";
+  // Bad input (a config key, a value, a scene): the InputError text of the command line, naming the key.
+  py::pyb::register_exception<sa::InputError>(m, "InputError", PyExc_ValueError);
+  py::pyb::register_exception<sa::RuntimeError>(m, "RunError", PyExc_RuntimeError);
+  m.def("run", &py::run, py::pyb::arg("experiment"), py::pyb::arg("config"), py::pyb::arg("seed"), py::pyb::arg("out"),
+        py::pyb::arg("progress") = false);
+  m.def("experiments", [] {
+    std::vector<std::string> names;
+    for (const sa::ExperimentDef& d : sa::experiment_defs()) names.emplace_back(d.name);
+    return names;
+  });
+  m.def("schema", [](const std::string& name) { return sa::schema_json(py::schema_make(name)).dump(); });
+  m.def("version", [] { return sa::build_info().version; });
+  py::bind_arbiter(m);
+  py::bind_env(m);
+}

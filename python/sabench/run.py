@@ -1,0 +1,58 @@
+"""sabench.run: one run of an experiment."""
+import json
+import os
+import tempfile
+
+from . import _sabench
+from ._table import table
+
+
+class Run:
+    """A run's results.
+
+    metrics   the run's metrics.json as a dict (cycles_digest, config, per_trial, ...)
+    cycles    the first trial's per-cycle record (the columns of cycles.csv / trial_1.csv,
+              docs/fields.md): a pandas DataFrame, or a dict of NumPy arrays without pandas
+    trials    every trial's record, in order
+    failure   why the results are not whole (an unstable simulation), "" if they are
+    out       the output directory, or None when run() wrote into a temporary one
+    """
+
+    def __init__(self, metrics, records, failure, out):
+        self.metrics = metrics
+        self.trials = [table(r) for r in records]
+        self.cycles = self.trials[0] if self.trials else None
+        self.failure = failure
+        self.out = out
+
+    def __repr__(self):
+        return f"Run({self.metrics.get('experiment')!r}, mode={self.metrics.get('mode')!r}, " \
+               f"digest={self.metrics.get('cycles_digest')!r})"
+
+
+def run(experiment, config=None, seed=1, out=None, progress=False):
+    """Runs `experiment` ("grasp", "spray") with the config dict, as `sabench EXPERIMENT --set ...
+    --seed SEED --out OUT` does, and returns a Run.
+
+    The records are taken in memory as each trial ends. The run's files (metrics.json, the CSVs,
+    scene.png) are written into `out` if given (a new directory, all or nothing, as the command
+    line's --out), else into a temporary directory that is removed. InputError (a ValueError)
+    for a bad key or value, naming it; nothing is written then.
+    """
+    config = dict(config or {})
+    if out is not None:
+        m, records, failure = _sabench.run(experiment, config, int(seed), os.fspath(out), progress)
+        return Run(json.loads(m), records, failure, os.fspath(out))
+    with tempfile.TemporaryDirectory(prefix="sabench-") as tmp:
+        m, records, failure = _sabench.run(experiment, config, int(seed), os.path.join(tmp, "run"), progress)
+    return Run(json.loads(m), records, failure, None)
+
+
+def experiments():
+    """The registered experiments' names."""
+    return _sabench.experiments()
+
+
+def schema(experiment):
+    """Every key of `experiment`, with its default, type, range, unit and meaning (sabench config)."""
+    return json.loads(_sabench.schema(experiment))
