@@ -56,7 +56,15 @@ class PythonArbiter final : public Arbiter {
     in_.a = in.a;
     pyb::gil_scoped_acquire gil;  // the environment runs an episode on its own thread
     const pyb::object r = d_.fn(&in_);
-    const auto u = r.cast<std::array<double, 3>>();
+    std::array<double, 3> u{};
+    try {
+      u = r.cast<std::array<double, 3>>();
+    } catch (const pyb::cast_error&) {
+      throw InputError("arbiter '" + d_.name + "': its function returned " +
+                       text_cut(pyb::repr(r).cast<std::string>()) + ": expected u_t, three numbers");
+    }
+    if (!Vec3(u[0], u[1], u[2]).allFinite())
+      throw InputError("arbiter '" + d_.name + "': its function returned a u_t that is not finite");
     out.u = Vec3(u[0], u[1], u[2]);
     out.g_A = out.u - in_.g_H;
     out.R = in.R_h;

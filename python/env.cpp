@@ -272,8 +272,14 @@ class GraspSeat {
   }
   void advance(bool go) {
     pyb::gil_scoped_release free;  // the episode's thread may run an arbiter written in Python
-    ended_ = rv_.wait(go);
-    if (ended_ && thread_.joinable()) thread_.join();
+    try {
+      ended_ = rv_.wait(go);
+    } catch (...) {  // what the episode threw: it has ended
+      ended_ = true;
+      thread_.join();
+      throw;
+    }
+    if (ended_) thread_.join();
   }
   void stop() {
     if (!thread_.joinable()) return;

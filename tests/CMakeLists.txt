@@ -93,7 +93,7 @@ if(SABENCH_PYTHON)
 endif()
 if(SABENCH_PYTHON)
   # The Python arbiter's overhead benchmark, small: it runs and both modes give one trajectory.
-  add_test(NAME python_bench COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/python/bench_arbiter.py
+  add_test(NAME python_bench COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python_arbiter.py
                                      --points 40 --repeats 1)
   set_tests_properties(python_bench PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()

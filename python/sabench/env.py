@@ -3,6 +3,8 @@
 No gymnasium import is needed: the spaces are Box objects with shape, low, high, dtype, sample()
 and contains(), as gymnasium.spaces.Box has them.
 """
+import json
+
 import numpy as np
 
 from . import _sabench
@@ -113,7 +115,11 @@ class GraspEnv:
     def result(self):
         """Once the episode ended: its results (completed, completion_time_s, objects_placed,
         collisions, ...), as the run's metrics.json has them per trial; {} before."""
-        return dict(self._core.result())
+        r = dict(self._core.result())
+        for k in ("solver", "activity"):  # activity_summary and solver_summary, as JSON
+            if k in r:
+                r[k] = json.loads(r[k])
+        return r
 
     def close(self):
         self._core.close()

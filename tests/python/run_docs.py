@@ -21,4 +21,6 @@ for n, code in enumerate(blocks, 1):
     if r.returncode != 0:
         failed += 1
         print(r.stdout + r.stderr)
+    else:  # what it printed, last lines
+        print("".join("    " + line + "\n" for line in r.stdout.splitlines()[-4:]), end="")
 sys.exit(1 if failed else 0)

@@ -206,3 +206,23 @@ def test_load_committed_reference():
     assert sabench.load(ROOT / "results" / "fig6" / "runs.csv").path == s.path
     with pytest.raises(FileNotFoundError):
         sabench.load(ROOT / "scenes")
+
+
+def test_python_arbiter_errors():
+    sabench.register_arbiter("py_bad", lambda x: [1.0, 2.0])
+    with pytest.raises(sabench.InputError, match="arbiter 'py_bad'.*three numbers"):
+        sabench.run("spray", dict(SPRAY, mode="py_bad"))
+
+    def boom(x):
+        raise ZeroDivisionError("in the arbiter")
+
+    sabench.register_arbiter("py_boom", boom)
+    with pytest.raises(ZeroDivisionError):
+        sabench.run("spray", dict(SPRAY, mode="py_boom"))
+    # On the environment's episode thread: raised by step, and the episode has ended.
+    env = sabench.GraspEnv("operator", dict(GRASP, mode="py_boom"))
+    with pytest.raises(ZeroDivisionError):
+        env.reset(seed=1)
+        env.step(env.action_space.sample())
+    with pytest.raises(sabench.InputError, match="ended"):
+        env.step(env.action_space.sample())

@@ -5,18 +5,18 @@ alternated `--repeats` times. Both must give the same trajectory (cycles_digest)
 setup phase's time per cycle (where the arbiter runs: the median over the cycles of setup_wall_s
 and setup_cpu_s), the two modes' difference (the Python call) and ratio, measured in this one run:
 no absolute time is asserted. Usage (from the build tree's package):
-    PYTHONPATH=build/python /usr/bin/python3 python/bench_arbiter.py [--points N] [--repeats R]"""
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_arbiter.py [--points N] [--repeats R]"""
 import argparse
 import statistics
 import sys
 import time
 
-import sabench
-
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 ap.add_argument("--points", type=int, default=200, help="operator.points of the spraying job (default 200)")
 ap.add_argument("--repeats", type=int, default=3, help="runs of each mode, alternated (default 3)")
 a = ap.parse_args()
+
+import sabench  # noqa: E402 (after the arguments: --help needs no package)
 
 sabench.register_arbiter("py_direct", lambda x: x.g_H, meaning="direct control, in Python", assists=False)
 config = {"operator.points": a.points, "operator.rows": 2, "run.approach_cycles": 5, "render.enabled": False}
