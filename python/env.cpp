@@ -131,8 +131,8 @@ class GraspSeat {
     stop();
     trial_.reset();
     seed_ = seed;
-    reward_ = 0;
-    placed_ = collisions_ = 0;
+    reward_ = t_ = 0;
+    placed_ = collisions_ = k_ = 0;
     ended_ = false;
     std::unique_ptr<CommandSource> src;
     std::unique_ptr<Arbiter> arb;

@@ -176,7 +176,8 @@ def test_env_checker_conventions():
         assert runs[0].shape == runs[1].shape and np.array_equal(runs[0], runs[1])
         with pytest.raises(sabench.InputError, match="ended"):
             env.step(env.action_space.sample())
-        obs2, _ = env.reset()  # seed=None: the next seed
+        obs2, info2 = env.reset()  # seed=None: the next seed
+        assert info2["cycle"] == 0 and info2["t"] == 0 and "stop_reason" not in info2
         assert env.observation_space.contains(obs2)
         env.reset(seed=5)
         env.step(env.action_space.sample())
