@@ -21,7 +21,7 @@ Value value_of(const pyb::handle& v, const std::string& key) {
   if (pyb::hasattr(v, "tolist") && !pyb::isinstance<pyb::list>(v)) return value_of(v.attr("tolist")(), key);
   if (pyb::isinstance<pyb::list>(v) || pyb::isinstance<pyb::tuple>(v)) {
     const auto seq = pyb::reinterpret_borrow<pyb::sequence>(v);
-    bool all_str = seq.size() > 0, all_num = true;
+    bool all_str = !seq.empty(), all_num = true;
     for (const pyb::handle& e : seq) {
       const bool s = pyb::isinstance<pyb::str>(e);
       all_str = all_str && s;

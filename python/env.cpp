@@ -123,7 +123,12 @@ class GraspSeat {
     obs_.assign(obs_lo_.size(), 0.0);
     act_.assign(act_lo_.size(), 0.0);
   }
-  ~GraspSeat() { stop(); }
+  ~GraspSeat() {
+    try {
+      stop();
+    } catch (...) {  // join() throws only for a thread that is not joinable or is this one: neither here
+    }
+  }
   GraspSeat(const GraspSeat&) = delete;
   GraspSeat& operator=(const GraspSeat&) = delete;
 
