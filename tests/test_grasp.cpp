@@ -373,6 +373,29 @@ TEST(CommandLog, RoundTripsAndHoldsSamples) {
   EXPECT_FALSE(replay.next(v, c));  // one cycle after the last row
 }
 
+// A log that turned the gripper has the sixth column wz (rad/s), read back exactly; a row of the
+// wrong width under either header names what was expected.
+TEST(CommandLog, YawColumnRoundTrips) {
+  std::vector<LogRow> rows{{0.0, Vec3(0.1, 0, 0), false, 0.0}, {0.02, Vec3(0, 0, 0), false, -2.0 / 3}};
+  const std::string text = command_log_format(rows);
+  EXPECT_NE(text.find("t,vx,vy,vz,grip,wz\n"), std::string::npos);
+  const std::string p = write_tmp("yaw.csv", text);
+  const auto back = command_log_load(p);
+  std::filesystem::remove(p);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].wz, -2.0 / 3);
+  LogReplay replay(back, 0.02);
+  OperatorView v;
+  GripCommand c;
+  v.t = 0.02;
+  ASSERT_TRUE(replay.next(v, c));
+  EXPECT_EQ(c.wz, -2.0 / 3);
+  // Without a yaw the log stays five columns wide.
+  rows[1].wz = 0;
+  EXPECT_NE(command_log_format(rows).find("t,vx,vy,vz,grip\n"), std::string::npos);
+  expect_log_error("yaw_short.csv", "t,vx,vy,vz,grip,wz\n0,0,0,0,0\n", ":2: row '0,0,0,0,0': expected 6");
+}
+
 TEST(Gamepad, DeadZoneAndSaturation) {
   Gamepad pad{0.25, 0.1};
   EXPECT_EQ(pad.velocity(Vec3(0.05, -0.09, 0)).norm(), 0.0);

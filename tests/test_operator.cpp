@@ -358,5 +358,61 @@ TEST(Operator, CompletesInDirectControlAndStopsAtCollisions) {
   }
 }
 
+// Issue 21 item 4: the rotated scene's bars lie along the home yaw's closing direction, longer
+// than the open fingers' gap. With the yaw stick (operator.controls = "translation_yaw") the
+// operator in direct control turns the gripper to each bar's grasp yaw (a Fitts task within
+// tol_yaw) and the grasp holds; with translation only, as in the paper, the fingers come down on
+// the first bar and it never gets to close: the scene needs the yaw.
+Settings rotated_settings(const std::string& controls, int objects, double time_limit) {
+  Config c;
+  for (const std::string& set :
+       {std::string("mode=\"direct\""), std::string("scene=\"grasp_rotated\""),
+        "task.objects=" + std::to_string(objects), "run.time_limit=" + std::to_string(time_limit),
+        std::string("render.enabled=false"), "operator.controls=\"" + controls + "\""})
+    c.set(set);
+  return experiment_settings("grasp", c);
+}
+
+TEST(Operator, YawControlAlignsAndTheGraspHoldsOnTheRotatedScene) {
+  Settings s = rotated_settings("translation_yaw", 3, 80);
+  const auto g = grasp_setup(s);
+  GraspTrial t(*g, s, 1);
+  const TrialResult r = t.run(1, 1);
+  EXPECT_TRUE(r.completed) << r.stop_reason;
+  EXPECT_EQ(r.tally.objects_placed, 3);
+  EXPECT_EQ(r.tally.grasp_failures, 0);
+  // At every cycle it closes on a bar, the commanded yaw (direct control: the orientation goal is
+  // the operator's) is within tol_yaw of the bar's grasp yaw, a quarter turn from home.
+  ModelPtr m = scene_load("grasp_rotated");
+  const GraspScene sc = grasp_scene_make(m.get());
+  DataPtr d = data_make(m.get());
+  scene_reset(m.get(), d.get(), "home");
+  const std::vector<double> phase = t.rec.column("phase"), target = t.rec.column("target"),
+                            yaw = t.rec.column("yaw_goal_rad");
+  const double yaw_home = t.env.yaw_home();
+  int bar_closes = 0;
+  for (std::size_t i = 0; i < phase.size(); ++i) {
+    if (phase[i] != static_cast<int>(OperatorModel::Phase::Close) || target[i] < 0) continue;
+    const int k = static_cast<int>(target[i]);
+    if (sc.objects[k].cylinder) continue;
+    ++bar_closes;
+    EXPECT_LT(grasp_misalignment(sc.objects[k], object_rot(sc, d.get(), k), yaw[i]), g->p.op.tol_yaw)
+        << sc.objects[k].name << " at cycle " << i;
+    EXPECT_GT(std::abs(std::remainder(yaw[i] - yaw_home, 2 * M_PI)), 1.2) << sc.objects[k].name;
+  }
+  EXPECT_GT(bar_closes, 0);
+}
+
+TEST(Operator, TheHomeYawGraspFailsOnTheRotatedScene) {
+  Settings s = rotated_settings("translation", 1, 30);  // red_1, a bar
+  const auto g = grasp_setup(s);
+  GraspTrial t(*g, s, 1);
+  const TrialResult r = t.run(1, 1);
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(r.tally.objects_placed, 0);
+  // It never turned the gripper: the orientation goal stayed at home.
+  for (double y : t.rec.column("yaw_goal_rad")) ASSERT_NEAR(std::remainder(y - t.env.yaw_home(), 2 * M_PI), 0, 1e-9);
+}
+
 }  // namespace
 }  // namespace sa

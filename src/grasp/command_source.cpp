@@ -18,15 +18,22 @@
 
 namespace sa {
 
+namespace {
+// One axis: dead zone (rescaled so the output starts at 0), saturation at full deflection.
+double axis(double stick, double dead_zone) {
+  const double a = std::clamp(stick, -1.0, 1.0);
+  const double m = std::abs(a) < dead_zone ? 0.0 : (std::abs(a) - dead_zone) / (1 - dead_zone);
+  return std::copysign(m, a);
+}
+}  // namespace
+
 Vec3 Gamepad::velocity(const Vec3& stick) const {
   Vec3 v;
-  for (int i = 0; i < 3; ++i) {
-    const double a = std::clamp(stick[i], -1.0, 1.0);
-    const double m = std::abs(a) < dead_zone ? 0.0 : (std::abs(a) - dead_zone) / (1 - dead_zone);
-    v[i] = std::copysign(m, a) * v_max;
-  }
+  for (int i = 0; i < 3; ++i) v[i] = axis(stick[i], dead_zone) * v_max;
   return v;
 }
+
+double Gamepad::yaw_rate(double twist) const { return axis(twist, dead_zone) * omega_max; }
 
 SimulatedOperator::SimulatedOperator(const OperatorParams& p, const GraspScene& s, std::vector<int> order, double dt,
                                      std::uint64_t seed, const OperatorSetting& setting)
@@ -34,11 +41,13 @@ SimulatedOperator::SimulatedOperator(const OperatorParams& p, const GraspScene& 
              setting.told_assists) {
   pad_.v_max = p.v_max;
   pad_.dead_zone = p.dead_zone;
+  pad_.omega_max = p.omega_max;
 }
 
 bool SimulatedOperator::next(const OperatorView& view, GripCommand& c) {
   const OperatorCommand oc = model_.step(view);
   c.v = pad_.velocity(oc.stick);
+  c.wz = pad_.yaw_rate(oc.twist);
   c.grip = oc.grip;
   return true;
 }
@@ -82,6 +91,7 @@ CommandLog command_log_read(const std::string& path) {
   std::string line;
   int no = 0;
   bool header = false;
+  std::size_t cols = 5;
   const auto fail = [&](const std::string& what) {
     throw InputError("command log " + path + ":" + std::to_string(no) + ": " + what);
   };
@@ -106,18 +116,22 @@ CommandLog command_log_read(const std::string& path) {
       std::string h;
       for (char ch : line)
         if (ch != ' ') h += ch;
-      if (h != "t,vx,vy,vz,grip") fail("header '" + line + "': expected 't,vx,vy,vz,grip'");
+      if (h != "t,vx,vy,vz,grip" && h != "t,vx,vy,vz,grip,wz")
+        fail("header '" + line + "': expected 't,vx,vy,vz,grip' or 't,vx,vy,vz,grip,wz'");
+      cols = h.size() > 15 ? 6 : 5;
       header = true;
       continue;
     }
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(trim(cell));
-    if (f.size() != 5)
-      fail("row '" + line + "': expected 5 comma-separated values t,vx,vy,vz,grip, got " + std::to_string(f.size()));
-    double val[4];
-    static const char* const names[4] = {"t", "vx", "vy", "vz"};
-    for (int i = 0; i < 4; ++i) {
+    if (f.size() != cols)
+      fail("row '" + line + "': expected " + std::to_string(cols) + " comma-separated values " +
+           (cols == 6 ? "t,vx,vy,vz,grip,wz" : "t,vx,vy,vz,grip") + ", got " + std::to_string(f.size()));
+    double val[6] = {0, 0, 0, 0, 0, 0};
+    static const char* const names[6] = {"t", "vx", "vy", "vz", "grip", "wz"};
+    for (std::size_t i = 0; i < cols; ++i) {
+      if (i == 4) continue;  // the grip, below
       // strtod, not stod: stod rejects a subnormal (ERANGE on underflow), which the writer's 17
       // digits can produce, and calls 1e999 "not a number". Hex floats are strtod's, not a log's.
       errno = 0;
@@ -130,7 +144,7 @@ CommandLog command_log_read(const std::string& path) {
       if (!std::isfinite(val[i])) fail(std::string(names[i]) + " '" + f[i] + "': expected a finite number");
     }
     if (f[4] != "0" && f[4] != "1") fail("grip '" + f[4] + "': expected 0 (open) or 1 (closed)");
-    LogRow r{val[0], Vec3(val[1], val[2], val[3]), f[4] == "1"};
+    LogRow r{val[0], Vec3(val[1], val[2], val[3]), f[4] == "1", val[5]};
     if (r.t < 0) fail("t " + f[0] + ": expected a time >= 0 s");
     if (!rows.empty() && r.t < rows.back().t)
       fail("t " + f[0] + " goes backwards (previous row " + std::to_string(rows.back().t) +
@@ -155,9 +169,14 @@ std::string command_log_format(const std::vector<LogRow>& rows, const CommandLog
   if (!log.about.empty() && log.about.find_first_of("\r\n") == std::string::npos) os << "# " << log.about << '\n';
   if (log.given.is_object()) os << kLogGiven << log.given.dump() << '\n';
   if (log.config.is_object()) os << kLogConfig << log.config.dump() << '\n';
-  os << "t,vx,vy,vz,grip\n";
-  for (const LogRow& r : rows)
-    os << r.t << ',' << r.v.x() << ',' << r.v.y() << ',' << r.v.z() << ',' << (r.grip ? 1 : 0) << '\n';
+  // The yaw column only for a log that turned the gripper: a translation-only log stays as before.
+  const bool yaw = std::any_of(rows.begin(), rows.end(), [](const LogRow& r) { return r.wz != 0; });
+  os << (yaw ? "t,vx,vy,vz,grip,wz\n" : "t,vx,vy,vz,grip\n");
+  for (const LogRow& r : rows) {
+    os << r.t << ',' << r.v.x() << ',' << r.v.y() << ',' << r.v.z() << ',' << (r.grip ? 1 : 0);
+    if (yaw) os << ',' << r.wz;
+    os << '\n';
+  }
   return os.str();
 }
 
@@ -172,6 +191,7 @@ bool LogReplay::next(const OperatorView& view, GripCommand& c) {
     return true;
   }
   c.v = rows_[i_].v;
+  c.wz = rows_[i_].wz;
   c.grip = rows_[i_].grip;
   return true;
 }

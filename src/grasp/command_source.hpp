@@ -4,8 +4,10 @@
 // velocity (world frame, m/s) and the grip button.
 //
 // Command log (CSV, one row per 50 Hz sample):
-//   t,vx,vy,vz,grip          header, required
+//   t,vx,vy,vz,grip          header, required (or t,vx,vy,vz,grip,wz: with the yaw rate)
 //   0.00,0.1,0,-0.05,0       t in s (non-decreasing), v in m/s, grip 0 (open) or 1 (closed)
+// The sixth column wz (rad/s, the gripper's yaw rate about world z) is written when the operator
+// turned the gripper (operator.controls = "translation_yaw"); a five-column log commands no yaw.
 // Lines starting with '#' and blank lines are skipped, but for two that sabench writes above the
 // header of the logs it records (commands_<n>.csv), each a JSON object on one line:
 //   # sabench given: {"mode": "modulation", "task.objects": 1, ...}   the keys the run was given
@@ -27,6 +29,7 @@ namespace sa {
 
 struct GripCommand {
   Vec3 v = Vec3::Zero();  // m/s, world frame
+  double wz = 0;          // rad/s, the gripper's yaw rate about world z (operator.controls = "translation_yaw")
   bool grip = false;      // closed
 };
 
@@ -35,7 +38,9 @@ struct GripCommand {
 struct Gamepad {
   double v_max = 0.25;
   double dead_zone = 0.1;
+  double omega_max = 1.0;  // rad/s at full deflection of the yaw stick
   Vec3 velocity(const Vec3& stick) const;
+  double yaw_rate(double twist) const;
 };
 
 class CommandSource {
@@ -84,6 +89,7 @@ struct LogRow {
   double t = 0;
   Vec3 v = Vec3::Zero();
   bool grip = false;
+  double wz = 0;  // rad/s, yaw rate (the optional sixth column)
 };
 
 // A command log with what it was recorded under (null for a log without those lines: written by

@@ -111,7 +111,9 @@ std::unique_ptr<GraspSetup> grasp_setup(Settings& s, bool probe) {
     DataPtr d = data_make(g->m.get());
     scene_reset(g->m.get(), d.get(), "home");
     g->op.route = {route_solids(g->scene, d.get()), gripper_side_reach(g->scene, d.get()),
-                   fingertip_depth(g->scene, d.get())};
+                   fingertip_depth(g->scene, d.get()),
+                   gripper_yaw(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat +
+                                                                                              9 * g->scene.tcp_site))};
     const std::string& told = g->p.op.told;
     g->op.told_assists = told == "arbiter" ? arbiter_make(g->p.common.mode, s)->assists() : told == "assists";
     if (probe) {

@@ -128,7 +128,7 @@ std::vector<std::string> replay_config_differences(const Settings& s, const std:
 }
 
 GraspOperator::GraspOperator(const GraspEnv& env, CommandSource& src, double gain)
-    : env_(env), src_(src), gain_(gain), view_(env.view()) {}
+    : env_(env), src_(src), gain_(gain), view_(env.view()), yaw_h_(env.yaw_home()) {}
 
 bool GraspOperator::next(const Cycle& c, OperatorInput& in) {
   if (src_.finished()) return false;
@@ -145,12 +145,19 @@ bool GraspOperator::next(const Cycle& c, OperatorInput& in) {
   if (view_.collision) view_.contact_n = env_.contact_normal();
   GripCommand gc;
   if (!src_.next(view_, gc)) return false;
-  commands_.push_back({c.t, gc.v, gc.grip});
+  commands_.push_back({c.t, gc.v, gc.grip, gc.wz});
   v_ = gc.v;
   phase_ = src_.phase();
   // A protective stop holds the command, whatever the source gave.
   in.h = view_.stopped ? c.phi : Vec3(c.phi + gain_ * env_.dt() * gc.v);
-  in.R_h = env_.R_home();
+  // The yaw it commands (a second stick; none from a translation-only source): integrated from
+  // home, kept within 3/4 pi of it as the grasp yaws are (joint 7 cannot wind up), held in a stop.
+  if (!view_.stopped && gc.wz != 0)
+    yaw_h_ =
+        std::clamp(yaw_h_ + gain_ * env_.dt() * gc.wz, env_.yaw_home() - 0.75 * M_PI, env_.yaw_home() + 0.75 * M_PI);
+  in.R_h = yaw_h_ == env_.yaw_home()
+               ? env_.R_home()
+               : Mat3(Eigen::AngleAxisd(yaw_h_ - env_.yaw_home(), Vec3::UnitZ()).toRotationMatrix() * env_.R_home());
   in.tool = gc.grip;
   return true;
 }

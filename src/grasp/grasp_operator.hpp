@@ -1,8 +1,9 @@
 #pragma once
 // The grasping operator: a command source (the simulated person, a replayed command log or a
 // joystick, grasp/command_source.hpp) gives a velocity v and the grip each cycle; h_t =
-// phi_t + gain v dt, with the home orientation (a gamepad commands translations only) and the
-// gripper closed while the grip is. Every command is kept, so a trial's log can be replayed.
+// phi_t + gain v dt, with the home orientation turned by the yaw the source commands (none from a
+// translation-only gamepad, as in the paper) and the gripper closed while the grip is. Every command is kept, so a
+// trial's log can be replayed.
 #include <memory>
 #include <string>
 #include <vector>
@@ -85,6 +86,7 @@ class GraspOperator final : public Operator {
   Vec3 v_ = Vec3::Zero();
   int target_ = -1, phase_ = -1;
   double clearance_ = 0;
+  double yaw_h_ = 0;  // rad, the yaw the operator commands (home unless it turns the gripper)
 };
 
 }  // namespace sa

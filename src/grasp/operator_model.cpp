@@ -90,6 +90,16 @@ void operator_keys(KeyVisitor& v, OperatorParams& p) {
   v.number(p.lift_check, {"operator.lift_check", "m", "lift after which the operator checks the object came along"},
            kPositive);
   v.integer(p.max_attempts, {"operator.max_attempts", "1", "attempts per object, then it is skipped"}, Range{1, 100});
+  v.choice(p.controls,
+           {"operator.controls", "",
+            "what the gamepad commands: the three translations (the paper) or also the gripper's yaw (a second stick)"},
+           {"translation", "translation_yaw"});
+  v.number(p.omega_max, {"operator.omega_max", "rad/s", "yaw rate at full deflection of the yaw stick (assumed)"},
+           kPositive);
+  v.number(p.tol_yaw,
+           {"operator.tol_yaw", "rad",
+            "the yaw error the operator accepts before it comes down and closes (assumed, swept)"},
+           kPositive);
 }
 
 OperatorModel::OperatorModel(const OperatorParams& p, const GraspScene& s, std::vector<int> order, double dt,
@@ -103,9 +113,10 @@ OperatorModel::OperatorModel(const OperatorParams& p, const GraspScene& s, std::
       a_(a),
       w_(view_axis.normalized()),
       rng_(seed),
-      pilot_(p.p_noise, p.p_lag),
+      pilot_(p.p_noise, p.p_lag, p.controls == "translation_yaw" ? 4 : 3),
       rho_(told_assists ? p.rho_0 : 0.0),
       told_assists_(told_assists),
+      yaw_ctl_(p.controls == "translation_yaw"),
       route_(route) {
   bias_.resize(s.objects.size());
   for (Vec3& b : bias_) b = bias(p_.sigma_lateral, p_.sigma_depth);
@@ -212,6 +223,16 @@ double OperatorModel::grasp_tolerance(const OperatorView& v) const {
   return std::max(p_.tol_fine, p_.tol_grasp - (a * std::cos(psi) + b * std::sin(psi) - a));
 }
 
+double OperatorModel::yaw_to(const OperatorView& v) {
+  // The grasp's yaw as the task defines it (the least turn, near home); a cylinder has none.
+  e_yaw_ = 0;
+  const GraspObject& o = s_.objects[target_];
+  if (!yaw_ctl_ || o.cylinder) return 0;
+  const double goal = gripper_yaw(grasp_rotation(o, v.object_rot[target_], v.tcp_yaw, route_.yaw_home));
+  e_yaw_ = std::remainder(goal - v.tcp_yaw, 2 * M_PI);
+  return std::clamp(k_fitts_ * e_yaw_, -p_.omega_max, p_.omega_max);
+}
+
 void OperatorModel::next_object(const OperatorView& v) {
   attempts_ = 0;
   while (next_ < order_.size() && v.placed[order_[next_]]) ++next_;
@@ -248,14 +269,15 @@ Vec3 OperatorModel::drop_point(const OperatorView& v) {
   return best;
 }
 
-void OperatorModel::to_stick(const Vec3& v, OperatorCommand& c) {
-  for (int i = 0; i < 3; ++i) {
-    double a = v[i] / p_.v_max;
+void OperatorModel::to_stick(const Vec3& v, double w, OperatorCommand& c) {
+  const auto deflect = [&](double a) {
     // The operator pushes past the dead zone it has learned, as soon as it means to move.
     if (std::abs(a) > 0.02) a = std::copysign(p_.dead_zone + (1 - p_.dead_zone) * std::min(1.0, std::abs(a)), a);
     a += n01_(rng_) * (p_.sigma_motor * std::abs(a) + p_.sigma_tremor);
-    c.stick[i] = std::clamp(a, -1.0, 1.0);
-  }
+    return std::clamp(a, -1.0, 1.0);
+  };
+  for (int i = 0; i < 3; ++i) c.stick[i] = deflect(v[i] / p_.v_max);
+  if (yaw_ctl_) c.twist = deflect(w / p_.omega_max);
 }
 
 // A failed grasp, a drop on the way or a miss of the bin: open and go for the object again, or
@@ -306,6 +328,8 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
   const double capture = rho_ * a_.capture;
   const double t = view.t;
   Vec3 v = Vec3::Zero();
+  double w = 0;  // yaw rate, rad/s
+  e_yaw_ = 0;
   const auto enter = [&](Phase ph) {
     phase_ = ph;
     phase_t0_ = t;
@@ -322,6 +346,7 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
     ++stops_;
     for (OperatorCommand& f : fifo_) {
       f.stick.setZero();
+      f.twist = 0;
       f.grip = grip_;
     }
   }
@@ -345,7 +370,8 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
       // there it accepts the grasp's tolerance as its margin, as in the descent.
       const double near = e.head<2>().norm() < route_.side ? std::max(room, p_.tol_grasp) : room;
       v = velocity_to(tcp, route_to(view, tcp, goal, route_.depth, -1), near, n);
-      if (e.head<2>().norm() < grasp_tolerance(view) + capture && std::abs(e.z()) < p_.tol_coarse)
+      w = yaw_to(view);
+      if (e.head<2>().norm() < grasp_tolerance(view) + capture && std::abs(e.z()) < p_.tol_coarse && yaw_aligned())
         enter(Phase::Descend);
       break;
     }
@@ -355,8 +381,9 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
       // It brings the open fingertips down to the table, not onto it.
       goal.z() = std::max(goal.z(), s_.table_z + route_.depth + p_.tol_grasp);
       v = velocity_to(tcp, goal, std::max(room, p_.tol_grasp), n);
+      w = yaw_to(view);
       const Vec3 e = goal - tcp;
-      if (std::hypot(std::max(0.0, e.head<2>().norm() - capture), e.z()) < grasp_tolerance(view)) {
+      if (std::hypot(std::max(0.0, e.head<2>().norm() - capture), e.z()) < grasp_tolerance(view) && yaw_aligned()) {
         enter(Phase::Close);
         ++attempts_;
         ++attempts_total_;
@@ -430,13 +457,14 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
       wait_end_ = move_end_ + p_.latency + p_.delay;
     } else if (t >= move_end_) {
       v.setZero();
+      w = 0;
     }
   }
 
   OperatorCommand c;
   c.grip = grip_;
   if (phase_ != Phase::Done) {
-    to_stick(v, c);
+    to_stick(v, w, c);
     c = pilot_.apply(c, rng_);
   }
   if (fifo_.empty()) return c;

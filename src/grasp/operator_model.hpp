@@ -43,6 +43,11 @@
 //     backoff_time), and goes on with what it was doing.
 //  5. Gamepad: the velocity becomes stick deflections (v / v_max per axis), signal-dependent
 //     motor noise (sigma_motor |a| + sigma_tremor), saturation at 1 and a dead zone.
+//  5b. Yaw (operator.controls = "translation_yaw", a second stick): in the approach and the
+//     descent it turns the gripper towards the target's grasp yaw (grasp_rotation's, the least
+//     turn), Fitts' law closed loop as for position (rate (ln 2 / b) e_yaw, at most omega_max at
+//     full deflection), and comes down and closes only within tol_yaw; it holds the yaw in the
+//     other phases. With "translation" (the paper) it never turns the gripper.
 //  6. Pilots (Reddy, Dragan & Levine 2018, grasp/pilot.hpp): with p_noise an axis's deflection is
 //     random; with p_lag the previous command is repeated.
 //  7. Delay: what the operator decides reaches the robot delay + latency seconds later; from a
@@ -50,6 +55,7 @@
 //     still until it has seen the result (latency + delay).
 // Everything comes from one seeded std::mt19937_64.
 #include <array>
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -98,6 +104,10 @@ struct OperatorParams {
   double open_time = 0.4;         // s after opening
   double lift_check = 0.05;       // m of lift after which the operator checks the object came along
   int max_attempts = 4;           // per object, then it is skipped
+  // Yaw (issue 21 item 4): what the gamepad commands, and aligning the yaw as a Fitts task.
+  std::string controls = "translation";  // operator.controls: "translation" (the paper) | "translation_yaw"
+  double omega_max = 1.0;                // rad/s of yaw at full deflection of the yaw stick
+  double tol_yaw = 0.1;                  // rad, the yaw error it accepts for a grasp
 };
 
 // operator.* (every field above, same names; the profile's keys default to the profile).
@@ -134,6 +144,7 @@ struct OperatorRoute {
   std::vector<RouteSolid> solids;  // static (grasp_scene.hpp route_solids)
   double side = 0;                 // m, the gripper's reach to the side of the tcp
   double depth = 0;                // m, how far the open fingertips reach below the tcp
+  double yaw_home = 0;             // rad, the gripper's yaw at home (grasp yaws are chosen near it)
 };
 
 // Gamepad deflection per axis in [-1, 1], and the grip button (closed).
@@ -154,6 +165,8 @@ class OperatorModel {
   // One cycle: perceives `view`, decides, and returns what reaches the robot now (the decision of
   // delay + latency ago).
   OperatorCommand step(const OperatorView& view);
+  bool controls_yaw() const { return yaw_ctl_; }
+  double yaw_error() const { return e_yaw_; }  // of the last cycle, rad: grasp yaw minus the tcp's (0 if none)
 
   int target() const;  // object the operator is after, -1 when done
   Phase phase() const { return phase_; }
@@ -177,9 +190,11 @@ class OperatorModel {
   Vec3 velocity_to(const Vec3& from, const Vec3& goal, double room, const Vec3& n) const;
   Vec3 route_to(const OperatorView& v, const Vec3& tcp, const Vec3& goal, double depth, int held);
   double grasp_tolerance(const OperatorView& v) const;
+  double yaw_to(const OperatorView& v);
+  bool yaw_aligned() const { return !yaw_ctl_ || std::abs(e_yaw_) < p_.tol_yaw; }
   void next_object(const OperatorView& v);
   void retry_or_next(const OperatorView& v);
-  void to_stick(const Vec3& v, OperatorCommand& c);
+  void to_stick(const Vec3& v, double w, OperatorCommand& c);
   Vec3 drop_point(const OperatorView& v);
   void trust(const OperatorView& v, double c, double sigma);
 
@@ -213,6 +228,8 @@ class OperatorModel {
   Vec3 stop_n_ = Vec3::UnitZ();
   int stops_ = 0;
   bool told_assists_ = true;
+  bool yaw_ctl_ = false;  // operator.controls includes yaw
+  double e_yaw_ = 0;
   // Route: the static solids and this cycle's objects, as perceived.
   OperatorRoute route_;
   std::vector<RouteSolid> seen_;

@@ -12,9 +12,9 @@ PilotCommand Pilot::apply(const PilotCommand& fresh, std::mt19937_64& rng) {
   }
   PilotCommand out = fresh;
   if (p_noise_ > 0)
-    for (int i = 0; i < 3; ++i)
+    for (int i = 0; i < axes_; ++i)
       if (u01(rng) < p_noise_) {
-        out.stick[i] = 2 * u01(rng) - 1;
+        (i < 3 ? out.stick[i] : out.twist) = 2 * u01(rng) - 1;
         ++noisy_;
       }
   last_ = out;

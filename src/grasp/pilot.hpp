@@ -16,12 +16,14 @@ namespace sa {
 
 struct PilotCommand {
   Vec3 stick = Vec3::Zero();
+  double twist = 0;  // the yaw stick (operator.controls = "translation_yaw"), else 0
   bool grip = false;
 };
 
 class Pilot {
  public:
-  Pilot(double p_noise, double p_lag) : p_noise_(p_noise), p_lag_(p_lag) {}
+  // axes: the stick axes it degrades, 3 (translation) or 4 (and the yaw stick, twist).
+  Pilot(double p_noise, double p_lag, int axes = 3) : p_noise_(p_noise), p_lag_(p_lag), axes_(axes) {}
   // The command that goes out for the fresh one; draws from rng only for a probability > 0.
   PilotCommand apply(const PilotCommand& fresh, std::mt19937_64& rng);
 
@@ -31,6 +33,7 @@ class Pilot {
 
  private:
   double p_noise_, p_lag_;
+  int axes_;
   PilotCommand last_;
   bool has_last_ = false;
   long steps_ = 0, noisy_ = 0, lagged_ = 0;
