@@ -310,8 +310,7 @@ void OperatorModel::trust(const OperatorView& v, double c, double sigma) {
   }
 }
 
-OperatorCommand OperatorModel::step(const OperatorView& view) {
-  const Vec3 tcp = view.tcp + p_.sigma_look * Vec3(n01_(rng_), n01_(rng_), n01_(rng_));
+double OperatorModel::perceive(const OperatorView& view) {
   // The clearance as the operator judges it: off by the nearest solid's bias along n.
   const Vec3* b = nullptr;
   if (view.clearance_object >= 0) b = &bias_[static_cast<std::size_t>(view.clearance_object)];
@@ -322,149 +321,142 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
   trust(view, c_perc_, sigma);
   if (view.collision) gamma_ += p_.eta_margin * (p_.margin_gain_max - gamma_);  // it learns from the stop
   m_req_ = (1 - rho_) * gamma_ * p_.k_margin * sigma;
-  const double room = c_perc_ - m_req_;  // half the tunnel
-  const Vec3& n = view.clearance_n;
-  // What the capture of the assistance is worth to the alignment, as the operator relies on it.
-  const double capture = rho_ * a_.capture;
+  return c_perc_ - m_req_;  // half the tunnel
+}
+
+void OperatorModel::enter(Phase ph, double t) {
+  phase_ = ph;
+  phase_t0_ = t;
+}
+
+void OperatorModel::begin_stop(const OperatorView& view) {
+  // It stops, and what it had sent before goes with the stop.
+  if (phase_ != Phase::Stopped) {
+    resume_ = phase_;
+    stop_t0_ = view.t;
+  }
+  phase_ = Phase::Stopped;
+  backoff_t0_ = -1;
+  stop_n_ = view.contact_n;
+  ++stops_;
+  for (OperatorCommand& f : fifo_) {
+    f.stick.setZero();
+    f.twist = 0;
+    f.grip = grip_;
+  }
+}
+
+OperatorModel::Motion OperatorModel::approach(const OperatorView& view, const Vec3& tcp, double room) {
+  grip_ = false;
+  const Vec3 obj = perceived_object(view, target_);
+  if (obj.z() < s_.table_z) {  // it fell off the table: out of reach, it gives up on it
+    attempts_ = p_.max_attempts;
+    retry_or_next(view);
+    return {};
+  }
+  const Vec3 goal = obj + Vec3(0, 0, p_.approach_height);
+  const Vec3 e = goal - tcp;
+  // Over the object's surroundings the grasp itself brings the fingers near its neighbours:
+  // there it accepts the grasp's tolerance as its margin, as in the descent.
+  const double near = e.head<2>().norm() < route_.side ? std::max(room, p_.tol_grasp) : room;
+  Motion m{velocity_to(tcp, route_to(view, tcp, goal, route_.depth, -1), near, view.clearance_n), yaw_to(view)};
+  if (e.head<2>().norm() < grasp_tolerance(view) + capture() && std::abs(e.z()) < p_.tol_coarse && yaw_aligned())
+    enter(Phase::Descend, view.t);
+  return m;
+}
+
+OperatorModel::Motion OperatorModel::descend(const OperatorView& view, const Vec3& tcp, double room) {
+  grip_ = false;
+  Vec3 goal = perceived_object(view, target_) + Vec3(0, 0, p_.grasp_offset);
+  // It brings the open fingertips down to the table, not onto it.
+  goal.z() = std::max(goal.z(), s_.table_z + route_.depth + p_.tol_grasp);
+  Motion m{velocity_to(tcp, goal, std::max(room, p_.tol_grasp), view.clearance_n), yaw_to(view)};
+  const Vec3 e = goal - tcp;
+  if (std::hypot(std::max(0.0, e.head<2>().norm() - capture()), e.z()) < grasp_tolerance(view) && yaw_aligned()) {
+    enter(Phase::Close, view.t);
+    ++attempts_;
+    ++attempts_total_;
+  }
+  return m;
+}
+
+void OperatorModel::close_grip(const OperatorView& view, const Vec3& tcp) {
+  grip_ = true;
+  if (view.t - phase_t0_ < p_.close_time) return;
+  enter(Phase::Lift, view.t);
+  lift_z0_ = tcp.z();
+  obj_z0_ = perceived_object(view, target_).z();
+  hold_xy_ = tcp;
+}
+
+OperatorModel::Motion OperatorModel::lift(const OperatorView& view, const Vec3& tcp) {
+  grip_ = true;
+  const Vec3 goal(hold_xy_.x(), hold_xy_.y(), s_.table_z + p_.carry_height);
+  const Motion m{velocity_to(tcp, goal, 1.0, view.clearance_n), 0};
+  if (tcp.z() - lift_z0_ > p_.lift_check) {
+    if (perceived_object(view, target_).z() - obj_z0_ > 0.5 * p_.lift_check) {
+      enter(Phase::Carry, view.t);
+      drop_ = drop_point(view);
+    } else {  // it did not come along: open and try again, or give up on it
+      retry_or_next(view);
+    }
+  }
+  return m;
+}
+
+OperatorModel::Motion OperatorModel::carry(const OperatorView& view, const Vec3& tcp, double room) {
+  grip_ = true;
+  const Vec3 goal(drop_.x(), drop_.y(), s_.bin_hi.z() + p_.release_height);
+  // What it holds hangs below the tcp.
+  const GraspObject& o = s_.objects[target_];
+  const double depth = std::max(route_.depth, p_.grasp_offset + o.half.z());
+  const Motion m{velocity_to(tcp, route_to(view, tcp, goal, depth, target_), room, view.clearance_n), 0};
+  if (perceived_object(view, target_).z() < tcp.z() - 0.1) {  // dropped on the way
+    retry_or_next(view);
+  } else if ((goal - tcp).norm() < p_.tol_coarse) {
+    enter(Phase::Release, view.t);
+  }
+  return m;
+}
+
+void OperatorModel::release(const OperatorView& view) {
+  grip_ = false;
+  const double waited = view.t - phase_t0_;
+  if (waited >= p_.open_time && view.placed[target_]) next_object(view);
+  else if (waited >= p_.open_time + 1.5) retry_or_next(view);  // it missed the bin: go and get it again
+}
+
+OperatorModel::Motion OperatorModel::back_away(const OperatorView& view) {
+  if (view.stopped) return {};  // the robot holds
   const double t = view.t;
-  Vec3 v = Vec3::Zero();
-  double w = 0;  // yaw rate, rad/s
-  e_yaw_ = 0;
-  const auto enter = [&](Phase ph) {
-    phase_ = ph;
-    phase_t0_ = t;
-  };
-  // A protective stop: it stops, and what it had sent before goes with the stop.
-  if (view.collision && phase_ != Phase::Done) {
-    if (phase_ != Phase::Stopped) {
-      resume_ = phase_;
-      stop_t0_ = t;
-    }
-    phase_ = Phase::Stopped;
-    backoff_t0_ = -1;
-    stop_n_ = view.contact_n;
-    ++stops_;
-    for (OperatorCommand& f : fifo_) {
-      f.stick.setZero();
-      f.twist = 0;
-      f.grip = grip_;
-    }
-  }
+  if (backoff_t0_ < 0) backoff_t0_ = t;
+  if (c_perc_ < m_req_ + 0.5 * p_.tol_fine && t - backoff_t0_ < p_.backoff_time)
+    return {std::max(0.1 * p_.v_max, k_fitts_ * (m_req_ + p_.tol_fine - c_perc_)) * stop_n_, 0};
+  // Clear: go on where it was, its waits not counting the stop.
+  phase_ = resume_;
+  phase_t0_ += t - stop_t0_;
+  return {};
+}
 
-  if (phase_ != Phase::Done && phase_ != Phase::Carry && phase_ != Phase::Release && phase_ != Phase::Stopped &&
-      view.placed[target_])
-    next_object(view);  // it ended up in the bin anyway
-
-  switch (phase_) {
-    case Phase::Approach: {
-      grip_ = false;
-      const Vec3 obj = perceived_object(view, target_);
-      if (obj.z() < s_.table_z) {  // it fell off the table: out of reach, it gives up on it
-        attempts_ = p_.max_attempts;
-        retry_or_next(view);
-        break;
-      }
-      const Vec3 goal = obj + Vec3(0, 0, p_.approach_height);
-      const Vec3 e = goal - tcp;
-      // Over the object's surroundings the grasp itself brings the fingers near its neighbours:
-      // there it accepts the grasp's tolerance as its margin, as in the descent.
-      const double near = e.head<2>().norm() < route_.side ? std::max(room, p_.tol_grasp) : room;
-      v = velocity_to(tcp, route_to(view, tcp, goal, route_.depth, -1), near, n);
-      w = yaw_to(view);
-      if (e.head<2>().norm() < grasp_tolerance(view) + capture && std::abs(e.z()) < p_.tol_coarse && yaw_aligned())
-        enter(Phase::Descend);
-      break;
-    }
-    case Phase::Descend: {
-      grip_ = false;
-      Vec3 goal = perceived_object(view, target_) + Vec3(0, 0, p_.grasp_offset);
-      // It brings the open fingertips down to the table, not onto it.
-      goal.z() = std::max(goal.z(), s_.table_z + route_.depth + p_.tol_grasp);
-      v = velocity_to(tcp, goal, std::max(room, p_.tol_grasp), n);
-      w = yaw_to(view);
-      const Vec3 e = goal - tcp;
-      if (std::hypot(std::max(0.0, e.head<2>().norm() - capture), e.z()) < grasp_tolerance(view) && yaw_aligned()) {
-        enter(Phase::Close);
-        ++attempts_;
-        ++attempts_total_;
-      }
-      break;
-    }
-    case Phase::Close:
-      grip_ = true;
-      if (t - phase_t0_ >= p_.close_time) {
-        enter(Phase::Lift);
-        lift_z0_ = tcp.z();
-        obj_z0_ = perceived_object(view, target_).z();
-        hold_xy_ = tcp;
-      }
-      break;
-    case Phase::Lift: {
-      grip_ = true;
-      const Vec3 goal(hold_xy_.x(), hold_xy_.y(), s_.table_z + p_.carry_height);
-      v = velocity_to(tcp, goal, 1.0, n);
-      if (tcp.z() - lift_z0_ > p_.lift_check) {
-        if (perceived_object(view, target_).z() - obj_z0_ > 0.5 * p_.lift_check) {
-          enter(Phase::Carry);
-          drop_ = drop_point(view);
-        } else {  // it did not come along: open and try again, or give up on it
-          retry_or_next(view);
-        }
-      }
-      break;
-    }
-    case Phase::Carry: {
-      grip_ = true;
-      const Vec3 goal(drop_.x(), drop_.y(), s_.bin_hi.z() + p_.release_height);
-      // What it holds hangs below the tcp.
-      const GraspObject& o = s_.objects[target_];
-      const double depth = std::max(route_.depth, p_.grasp_offset + o.half.z());
-      v = velocity_to(tcp, route_to(view, tcp, goal, depth, target_), room, n);
-      if (perceived_object(view, target_).z() < tcp.z() - 0.1) {  // dropped on the way
-        retry_or_next(view);
-      } else if ((goal - tcp).norm() < p_.tol_coarse) {
-        enter(Phase::Release);
-      }
-      break;
-    }
-    case Phase::Release:
-      grip_ = false;
-      if (t - phase_t0_ >= p_.open_time && view.placed[target_]) {
-        next_object(view);
-      } else if (t - phase_t0_ >= p_.open_time + 1.5) {  // it missed the bin: go and get it again
-        retry_or_next(view);
-      }
-      break;
-    case Phase::Done: grip_ = false; break;
-    case Phase::Stopped:
-      if (view.stopped) break;  // the robot holds
-      if (backoff_t0_ < 0) backoff_t0_ = t;
-      if (c_perc_ < m_req_ + 0.5 * p_.tol_fine && t - backoff_t0_ < p_.backoff_time) {
-        v = std::max(0.1 * p_.v_max, k_fitts_ * (m_req_ + p_.tol_fine - c_perc_)) * stop_n_;
-      } else {  // clear: go on where it was, its waits not counting the stop
-        phase_ = resume_;
-        phase_t0_ += t - stop_t0_;
-      }
-      break;
-  }
-
-  // Move-and-wait under a long latency: a move, then still until its result has come back.
+void OperatorModel::move_and_wait(double t, Motion& m) {
+  // Under a long latency: a move, then still until its result has come back.
   const bool moving =
       phase_ == Phase::Approach || phase_ == Phase::Descend || phase_ == Phase::Lift || phase_ == Phase::Carry;
-  if (moving && p_.latency >= p_.wait_latency) {
-    if (t >= wait_end_) {
-      move_end_ = t + p_.move_time;
-      wait_end_ = move_end_ + p_.latency + p_.delay;
-    } else if (t >= move_end_) {
-      v.setZero();
-      w = 0;
-    }
+  if (!moving || p_.latency < p_.wait_latency) return;
+  if (t >= wait_end_) {
+    move_end_ = t + p_.move_time;
+    wait_end_ = move_end_ + p_.latency + p_.delay;
+  } else if (t >= move_end_) {
+    m = {};
   }
+}
 
+OperatorCommand OperatorModel::send(const Motion& m) {
+  // Through the gamepad and the pilot, then the delay line: what reaches the robot now.
   OperatorCommand c;
   c.grip = grip_;
   if (phase_ != Phase::Done) {
-    to_stick(v, w, c);
+    to_stick(m.v, m.w, c);
     c = pilot_.apply(c, rng_);
   }
   if (fifo_.empty()) return c;
@@ -472,6 +464,29 @@ OperatorCommand OperatorModel::step(const OperatorView& view) {
   fifo_[fifo_head_] = c;
   fifo_head_ = (fifo_head_ + 1) % fifo_.size();
   return out;
+}
+
+OperatorCommand OperatorModel::step(const OperatorView& view) {
+  const Vec3 tcp = view.tcp + p_.sigma_look * Vec3(n01_(rng_), n01_(rng_), n01_(rng_));
+  const double room = perceive(view);
+  e_yaw_ = 0;
+  if (view.collision && phase_ != Phase::Done) begin_stop(view);
+  if (phase_ != Phase::Done && phase_ != Phase::Carry && phase_ != Phase::Release && phase_ != Phase::Stopped &&
+      view.placed[target_])
+    next_object(view);  // it ended up in the bin anyway
+  Motion m;
+  switch (phase_) {
+    case Phase::Approach: m = approach(view, tcp, room); break;
+    case Phase::Descend: m = descend(view, tcp, room); break;
+    case Phase::Close: close_grip(view, tcp); break;
+    case Phase::Lift: m = lift(view, tcp); break;
+    case Phase::Carry: m = carry(view, tcp, room); break;
+    case Phase::Release: release(view); break;
+    case Phase::Done: grip_ = false; break;
+    case Phase::Stopped: m = back_away(view); break;
+  }
+  move_and_wait(view.t, m);
+  return send(m);
 }
 
 }  // namespace sa

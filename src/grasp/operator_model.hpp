@@ -184,6 +184,26 @@ class OperatorModel {
   const Vec3& object_bias(int k) const { return bias_[static_cast<std::size_t>(k)]; }  // how wrong it sees object k, m
 
  private:
+  struct Motion {
+    Vec3 v = Vec3::Zero();  // m/s
+    double w = 0;           // yaw rate, rad/s
+  };
+  // One cycle, in order: perceive (returns the room, perceived clearance less the margin), a stop
+  // begun, the phase's own decision, move-and-wait, and what is sent through the delay line.
+  double perceive(const OperatorView& v);
+  void begin_stop(const OperatorView& v);
+  void enter(Phase ph, double t);
+  Motion approach(const OperatorView& v, const Vec3& tcp, double room);
+  Motion descend(const OperatorView& v, const Vec3& tcp, double room);
+  void close_grip(const OperatorView& v, const Vec3& tcp);
+  Motion lift(const OperatorView& v, const Vec3& tcp);
+  Motion carry(const OperatorView& v, const Vec3& tcp, double room);
+  void release(const OperatorView& v);
+  Motion back_away(const OperatorView& v);
+  void move_and_wait(double t, Motion& m);
+  OperatorCommand send(const Motion& m);
+  // What the capture of the assistance is worth to the alignment, as the operator relies on it.
+  double capture() const { return rho_ * a_.capture; }
   Vec3 bias(double lateral, double depth);
   Vec3 perceived_object(const OperatorView& v, int k);
   double sigma_perc(const Vec3& n) const;
