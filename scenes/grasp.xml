@@ -22,7 +22,13 @@
        make the constraint Jacobian mostly zeros; sparse makes a trial 1.6x faster (17x against 11x
        real time, CPU), same physics up to round-off. -->
   <option timestep="0.002" integrator="Euler" cone="elliptic" impratio="10" jacobian="sparse"/>
-  <size njmax="2000" nconmax="400"/>
+  <!-- njmax 500, nconmax 100: a trial uses at most 145 constraint rows and 34 contacts (measured:
+       d->maxuse_efc, maxuse_con over direct, noisy and 6-object trials on both grasp scenes); at
+       2000 / 400 every mj_makeData zeroed about 0.6 s of arrays that grow with njmax squared (4 a
+       trial: the env, the task's kinematics, the problem, the probe), as long as the trial's own
+       physics. Trajectories are identical (cycles digests); a full buffer is a MuJoCo warning,
+       which ends the run as unstable, so a shortage cannot go unnoticed. -->
+  <size njmax="500" nconmax="100"/>
 
   <visual>
     <global offwidth="1920" offheight="1080" azimuth="150" elevation="-25"/>

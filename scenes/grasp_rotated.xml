@@ -29,7 +29,7 @@
        make the constraint Jacobian mostly zeros; sparse makes a trial 1.6x faster (17x against 11x
        real time, CPU), same physics up to round-off. -->
   <option timestep="0.002" integrator="Euler" cone="elliptic" impratio="10" jacobian="sparse"/>
-  <size njmax="2000" nconmax="400"/>
+  <size njmax="500" nconmax="100"/>
 
   <visual>
     <global offwidth="1920" offheight="1080" azimuth="150" elevation="-25"/>
