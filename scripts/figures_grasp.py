@@ -1,6 +1,6 @@
 """Fig. 4 across operators and its sensitivity to the operator model (issue 14): the report sections
-and figures from ROOT/grasp_profiles and ROOT/grasp_sensitivity (bench/grasp_profiles.toml,
-bench/grasp_sensitivity.toml). Called by scripts/make-figures: add(rep, figdir); the shared helpers are
+and figures from ROOT/grasp_profiles, ROOT/grasp_rotated and ROOT/grasp_sensitivity (bench/grasp_profiles.toml,
+bench/grasp_rotated.toml, bench/grasp_sensitivity.toml). Called by scripts/make-figures: add(rep, figdir); the shared helpers are
 scripts/report_common.py's."""
 import math
 import os
@@ -59,8 +59,10 @@ def verdict(t, ratio, acted):
     return "no difference beyond the spread (|t| <= 2)"
 
 
-def profiles(rep, figdir):
-    _, rs = sweep_section(rep, "grasp_profiles", "### Fig. 4 across operators")
+def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across operators", where="", png="grasp_profiles.png"):
+    """Fig. 4 across operators from one sweep (bench/grasp_profiles.toml; bench/grasp_rotated.toml: the
+    rotated scene with the yaw stick, `where` naming it in the verdicts and the figure)."""
+    _, rs = sweep_section(rep, sweep, heading)
     if not rs:
         return
     by = {(method(r), r["operator.profile"]): r for r in rs}
@@ -95,7 +97,7 @@ def profiles(rep, figdir):
                 text = verdict(t, ratio, acted)
                 if m == "modulation" and (acted or 0) > 0 and not math.isnan(t):
                     rep.verdicts.append((f"Input modulation completes the task faster than direct control "
-                                         f"with the {p} operator (Welch t > 2)", t > 2))
+                                         f"with the {p} operator{where} (Welch t > 2)", t > 2))
             size = f" ({fmt(num(r, 'activity.gA_norm_mean_when_nonzero_mm.mean'))} mm)" if m == "hindsight" else ""
             coll = " / ".join(fmt(num(r, f"collisions_{c}.mean"), digits=3) for c in CLASSES)
             rep.add(f"| {p} | {m} | {fmt(num(r, 'completion_time_s.mean'), num(r, 'completion_time_s.std'))} | "
@@ -119,8 +121,8 @@ def profiles(rep, figdir):
         short = [f"{p}: {int(num(r, 'completed'))}/{int(num(r, 'completion_time_s.n'))} trials, obstacle + table "
                  f"contacts {fmt(contacts(r))} a trial against direct's {fmt(contacts(d))}"
                  for p, r, d in pairs if num(r, "completed") < 0.9 * num(r, "completion_time_s.n") or contacts(r) > contacts(d)]
-        rep.verdicts.append((f"{m} completes at least 9 of 10 trials with every operator, with no more obstacle and "
-                             "table contacts a trial than direct control", not short))
+        rep.verdicts.append((f"{m} completes at least 9 of 10 trials with every operator{where}, with no more obstacle "
+                             "and table contacts a trial than direct control", not short))
         if short:
             rep.add(f"{m} falls short of the baselines' acceptance with: " + "; ".join(short) + ".", "")
     # Which mechanism would have to act for the paper's speed-up, from what was measured.
@@ -165,11 +167,11 @@ def profiles(rep, figdir):
     axes[2].axhline(0, color="black", linewidth=0.8)
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=len(MODES), fontsize=9)  # seven methods: below the axes
-    fig.suptitle("Fig. 4 across operators: mean ± std over the trials of each mode and profile", x=0.3)
+    fig.suptitle(f"Fig. 4 across operators{where}: mean ± std over the trials of each mode and profile", x=0.3)
     fig.tight_layout(rect=(0, 0.07, 1, 0.93))
-    save(fig, os.path.join(figdir, "grasp_profiles.png"))
+    save(fig, os.path.join(figdir, png))
     plt.close(fig)
-    rep.add("![Fig. 4 across operators](figures/grasp_profiles.png)", "")
+    rep.add(f"![Fig. 4 across operators{where}](figures/{png})", "")
 
 
 AXES = ("operator.sigma_depth", "operator.k_margin", "operator.eta", "operator.tau")
@@ -229,4 +231,8 @@ def sensitivity(rep, figdir):
 def add(rep, figdir):
     rep.add("## Grasping across operators (issue 14)", "")
     profiles(rep, figdir)
+    # Issue 21 item 4: the rotated scene, whose bars the home-yaw grasp cannot hold; the operator
+    # commands the yaw too (operator.controls = "translation_yaw"), the same in every mode.
+    profiles(rep, figdir, "grasp_rotated", "### Fig. 4 across operators on the rotated scene (yaw control)",
+             " on the rotated scene", "grasp_rotated.png")
     sensitivity(rep, figdir)

@@ -56,6 +56,7 @@ EXTERNAL = {"--array": "sbatch", "--cpus-per-task": "sbatch", "--joblog": "paral
 SCRIPT_OUTPUTS = [("comparison.md", "scripts/run", "comparison.md"), ("spray-MODE.mp4", "scripts/run", "spray-$mode.mp4"),
                   ("grasp-MODE.mp4", "scripts/run", "grasp-$mode.mp4"), ("REPORT.md", "scripts/make-figures", "REPORT.md"),
                   ("figure_data.json", "scripts/figures_spray.py", '"figure_data.json"'),
+                  ("grasp_rotated.png", "scripts/figures_grasp.py", '"grasp_rotated.png"'),
                   (".DIR.partial-PID", "src/util/output_dir.cpp", ".partial-"),
                   (".DIR.old-PID", "src/util/output_dir.cpp", ".old-")]
 REFUSED = re.compile(r"refused|renamed|old name|earlier version", re.I)

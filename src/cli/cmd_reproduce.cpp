@@ -24,8 +24,8 @@ namespace sa {
 namespace {
 
 // The sweeps, in bench/: the paper's figures first, then those that go beyond it.
-const char* const kSweeps[] = {
-    "fig6", "fig7", "fig4", "walls", "g_a_eval", "history", "spray_tradeoff", "grasp_profiles", "grasp_sensitivity"};
+const char* const kSweeps[] = {"fig6",    "fig7",           "fig4",           "walls",         "g_a_eval",
+                               "history", "spray_tradeoff", "grasp_profiles", "grasp_rotated", "grasp_sensitivity"};
 
 struct ReproduceArgs {
   bool quick = false, fresh = false, figures = true;
