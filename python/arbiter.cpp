@@ -77,16 +77,21 @@ class PythonArbiter final : public Arbiter {
   ArbiterInput in_;
 };
 
+// ArbiterDef's factory is a plain function pointer: one per slot.
 template <int N>
-std::unique_ptr<Arbiter> make_slot(const KeySource& s) {
-  return std::make_unique<PythonArbiter>(slots()[N], modulation_params(s));
+std::unique_ptr<Arbiter> make_slot(const Modulation& m, const NoParams&) {
+  return std::make_unique<PythonArbiter>(slots()[N], m);
+}
+template <int N>
+ArbiterDef def_slot(const char* name, const char* meaning) {
+  return arbiter_def<NoParams, no_keys, make_slot<N>>(name, meaning);
 }
 
 template <int... N>
-constexpr std::array<std::unique_ptr<Arbiter> (*)(const KeySource&), kSlots> makers(std::integer_sequence<int, N...>) {
-  return {&make_slot<N>...};
+constexpr std::array<ArbiterDef (*)(const char*, const char*), kSlots> slot_defs(std::integer_sequence<int, N...>) {
+  return {&def_slot<N>...};
 }
-constexpr auto kMakers = makers(std::make_integer_sequence<int, kSlots>{});
+constexpr auto kSlotDefs = slot_defs(std::make_integer_sequence<int, kSlots>{});
 
 unsigned need_bits(const std::vector<std::string>& policy) {
   unsigned need = kPolicyNone;
@@ -118,7 +123,7 @@ void register_arbiter(const std::string& name, const pyb::function& fn, const st
     throw InputError("register_arbiter: at most " + std::to_string(kSlots) + " Python arbiters in one process");
   slots().push_back({name, meaning.empty() ? "a Python arbiter" : meaning, fn, need_bits(policy), assists});
   const PythonArbiterDef& d = slots().back();
-  arbiter_register({d.name.c_str(), d.meaning.c_str(), modulation_params_keys, kMakers[slots().size() - 1]});
+  arbiter_register(kSlotDefs[slots().size() - 1](d.name.c_str(), d.meaning.c_str()));
 }
 
 }  // namespace
