@@ -178,9 +178,9 @@ void toml_refuse_unsafe(const std::string& text, const std::string& path) {
   std::string why;  // set through the pointer when the document is too deep (cppcheck does not follow it)
   const int line = toml_unsafe_line(text, &why);
   if (line == 0) return;
+  // cppcheck-suppress knownConditionTrueFalse
   const std::string what = why.empty() ? "TOML syntax error: a non-ASCII character outside a string or comment (or in "
-                                         "a string right after "  // cppcheck-suppress knownConditionTrueFalse
-                                         "another token), or an invalid escape"
+                                         "a string right after another token), or an invalid escape"
                                        : "the TOML document is " + why + ": a sabench config has a few";
   throw InputError(path + ":" + std::to_string(line) + ": " + what);
 }
