@@ -1,11 +1,11 @@
-// Constraint screening (core/avoid_screen.hpp): a point left out is satisfied everywhere in the
+// Constraint screening (spray/avoid_screen.hpp): a point left out is satisfied everywhere in the
 // cycle's box (checked at random states and at the box corners), and the screened problem has the
 // full problem's solution with either backend; so has the working set.
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "core/avoid_screen.hpp"
+#include "spray/avoid_screen.hpp"
 #include "core/solver.hpp"
 #include "fixtures.hpp"
 

@@ -1,8 +1,10 @@
 #pragma once
-// e_{0:t} as constraint rows of the problem, in the form a task gives them (spraying: one
-// AvoidLookAtSphere row per point, eq. 14). The constraint arbiter attaches it to the problem; the
-// task points it at the cycle's history in the setup phase; its solve may screen the rows, which
-// is a way of solving the full set and so counts as solve time.
+// e_{0:t} as constraint rows of the problem, in the form a task gives them: each task's form lives
+// in its folder (spray/avoid_constraint.hpp: one AvoidLookAtSphere row per point, eq. 14;
+// grasp/clearance_rows.hpp: the arm's clearance to the collision map's solids). The constraint
+// arbiter attaches it to the problem; the task points it at the cycle's history in the setup
+// phase; its solve may screen the rows, which is a way of solving the full set and so counts as
+// solve time.
 #include <limits>
 
 #include "core/history.hpp"

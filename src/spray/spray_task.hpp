@@ -3,11 +3,11 @@
 // as costs, GazeAt as a constraint (eq. 9-13, 15), all towards the target p_t = phi_t + u_t put
 // back onto the wall. e_{0:t} is the sprayed points phi_t, logged with the paper's delay while the
 // spray is on; its constraint form is one AvoidLookAtSphere row per point (eq. 14,
-// core/avoid_constraint.hpp).
+// spray/avoid_constraint.hpp).
 #include <optional>
 #include <vector>
 
-#include "core/avoid_constraint.hpp"
+#include "spray/avoid_constraint.hpp"
 #include "core/terms/eff_axis_align.hpp"
 #include "core/terms/gaze_at.hpp"
 #include "core/terms/look_at.hpp"

@@ -4,7 +4,7 @@
 // (task.avoid_screening) changes the cost, never the solution:
 //   full:        every point, the paper's form (Fig. 7);
 //   reachable:   only the points that can become active somewhere in the cycle's box
-//                (core/avoid_screen.hpp): the feasible set is the full set's;
+//                (spray/avoid_screen.hpp): the feasible set is the full set's;
 //   working_set: the backend solves with the points within kNear = 1 cm of being active
 //                (d < r + kNear) at the warm start; at its solution every other point is checked,
 //                the violated ones (d < r, and those within kNear) join and it re-solves from
@@ -23,7 +23,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/avoid_screen.hpp"
+#include "spray/avoid_screen.hpp"
 #include "core/history_constraint.hpp"
 #include "core/terms/avoid_look_at_sphere.hpp"
 

@@ -1,4 +1,4 @@
-#include "core/avoid_constraint.hpp"
+#include "spray/avoid_constraint.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "core/avoid_screen.hpp"
+#include "spray/avoid_screen.hpp"
 
 #include <algorithm>
 #include <cmath>
