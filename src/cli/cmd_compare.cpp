@@ -32,7 +32,7 @@ void finite_check(double v, const char* option, double lo) {
 // The committed reference: results/ of sabench's data directory (util/data_dir.hpp), so that compare
 // finds it from any working directory, in a checkout's build or an installed copy.
 std::string default_reference() {
-  const std::string r = data_dir() + "/results";
+  std::string r = data_dir() + "/results";
   if (!std::filesystem::is_directory(r))
     throw InputError("compare: no reference given, and sabench's data directory " + data_dir() +
                      " has no results/: give the reference root as the second argument");

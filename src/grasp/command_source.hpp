@@ -94,7 +94,7 @@ struct LogRow {
 
 // A command log with what it was recorded under (null for a log without those lines: written by
 // hand, or before sabench recorded them).
-struct CommandLog {
+struct CommandLog {  // NOLINT(bugprone-exception-escape): its members' moves (json, string, vector) do not throw
   std::vector<LogRow> rows;
   nlohmann::json given, config;  // flat {key: value} / the effective config, nested by its dots
   std::string about;             // the first comment line ("sabench command log ...")

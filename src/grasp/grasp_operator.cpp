@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 
 #include "util/build_info.hpp"
 #include "util/error.hpp"
 #include "util/stats.hpp"
-#include <cstdio>
-#include <cstdlib>
-#include <cmath>
 
 namespace sa {
 

@@ -45,7 +45,7 @@ CommandLog command_log_header(const Settings& s, int trial, std::uint64_t seed);
 // apart from those that change no replay (the command source itself, record.*, render.*); {"the
 // log records no config ..."} for a log without one. Empty: the replay runs under the config it
 // was recorded with.
-std::vector<std::string> replay_config_differences(const Settings& s, const std::string& log);
+std::vector<std::string> replay_config_differences(const Settings& s, const std::string& path);
 
 // What a trial's cycles say of the operator, into out (flat keys):
 //  - phase_time_<phase>_s: the time in each phase (approach, descend, close, lift, carry,

@@ -392,7 +392,7 @@ void OperatorModel::close_grip(const OperatorView& view, const Vec3& tcp) {
 OperatorModel::Motion OperatorModel::lift(const OperatorView& view, const Vec3& tcp) {
   grip_ = true;
   const Vec3 goal(hold_xy_.x(), hold_xy_.y(), s_.table_z + p_.carry_height);
-  const Motion m{velocity_to(tcp, goal, 1.0, view.clearance_n), 0};
+  Motion m{velocity_to(tcp, goal, 1.0, view.clearance_n), 0};
   if (tcp.z() - lift_z0_ > p_.lift_check) {
     if (perceived_object(view, target_).z() - obj_z0_ > 0.5 * p_.lift_check) {
       enter(Phase::Carry, view.t);
@@ -410,7 +410,7 @@ OperatorModel::Motion OperatorModel::carry(const OperatorView& view, const Vec3&
   // What it holds hangs below the tcp.
   const GraspObject& o = s_.objects[target_];
   const double depth = std::max(route_.depth, p_.grasp_offset + o.half.z());
-  const Motion m{velocity_to(tcp, route_to(view, tcp, goal, depth, target_), room, view.clearance_n), 0};
+  Motion m{velocity_to(tcp, route_to(view, tcp, goal, depth, target_), room, view.clearance_n), 0};
   if (perceived_object(view, target_).z() < tcp.z() - 0.1) {  // dropped on the way
     retry_or_next(view);
   } else if ((goal - tcp).norm() < p_.tol_coarse) {
