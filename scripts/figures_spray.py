@@ -78,6 +78,7 @@ def write_figure_data(sweep_dir, rs):
         return
     out = {}
     timing = os.path.basename(os.path.normpath(sweep_dir)) in TIMING_SWEEPS
+    first_seed = min(int(x["seed"]) for x in rs)  # the seed whose thickness maps Fig. 6 shows
     for r in rs:
         run_dir = os.path.join(sweep_dir, "runs", r["run"])
         if not os.path.exists(os.path.join(run_dir, "metrics.json")):
@@ -93,7 +94,6 @@ def write_figure_data(sweep_dir, rs):
             # from a run's own files use every row). fig7 (469 points) keeps every row.
             step = max(1, -(-len(rows) // HISTORY_ROWS)) if os.path.basename(os.path.normpath(sweep_dir)) == "history" else 1
             e["timing_by_points"] = rows[::step] if step == 1 or rows[-1] in rows[::step] else rows[::step] + [rows[-1]]
-        first_seed = min(int(x["seed"]) for x in rs)
         if int(r["seed"]) == first_seed and os.path.exists(os.path.join(run_dir, "thickness.csv")):
             e["thickness"] = thickness_map(os.path.join(run_dir, "thickness.csv"))
         out[r["run"]] = e

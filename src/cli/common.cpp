@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "util/error.hpp"
+#include "util/keys.hpp"
 #include "util/output_dir.hpp"
 
 namespace sa {
@@ -18,9 +19,7 @@ class HelpFormatter : public CLI::Formatter {
     std::vector<std::string> names;
     for (const std::string& s : o->get_snames()) names.push_back("-" + s);
     for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
-    std::string out;
-    for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
-    return out;
+    return join(names, ",");
   }
   std::string make_option_opts(const CLI::Option* o) const override {
     std::string out;
@@ -54,12 +53,12 @@ class HelpFormatter : public CLI::Formatter {
         b = i + 1;
       }
     }
-    std::string out;
+    std::vector<std::string> kept;
     for (std::size_t i = 0; i < parts.size(); ++i) {
       const bool refined = i + 1 < parts.size() && (parts[i] == "TEXT" || parts[i + 1].rfind(parts[i], 0) == 0);
-      if (!refined) out += (out.empty() ? "" : ":") + parts[i];
+      if (!refined) kept.push_back(parts[i]);
     }
-    return out;
+    return join(kept, ":");
   }
 };
 
