@@ -89,11 +89,17 @@ if(SABENCH_PYTHON)
   add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   add_test(NAME python_docs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_docs.py
                                     ${PROJECT_SOURCE_DIR}/docs/python.md)
-  set_tests_properties(python python_docs PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python" TIMEOUT 300)
-endif()
-if(SABENCH_PYTHON)
   # The Python arbiter's overhead benchmark, small: it runs and both modes give one trajectory.
   add_test(NAME python_bench COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python_arbiter.py
                                      --points 40 --repeats 1)
-  set_tests_properties(python_bench PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  set(python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  if(SABENCH_SANITIZE)
+    # Debian's interpreter is not instrumented: the module needs the ASan runtime loaded first, and
+    # the interpreter's own allocations that live until exit are not this project's leaks.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libclang_rt.asan-x86_64.so
+                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_env "LD_PRELOAD=${asan_runtime}"
+         "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:strict_string_checks=1")
+  endif()
+  set_tests_properties(python python_docs python_bench PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
 endif()
