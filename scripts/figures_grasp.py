@@ -59,6 +59,30 @@ def verdict(t, ratio, acted):
     return "no difference beyond the spread (|t| <= 2)"
 
 
+def operator_alone(rep, direct, where):
+    """The model of a person checked on its own first (issue 21 item 2), in direct control, before any
+    mode is compared: with every profile at least 9 of 10 trials complete, at most 0.5 obstacle
+    contacts a trial, and no phase of a trial longer than 3 times its median over the trials."""
+    if not direct:
+        return
+    rep.add(f"The simulated operator on its own{where}, in direct control (the properties it must have before "
+            "any mode is compared): trials completed, obstacle contacts a trial, and the longest time a trial "
+            "spent in a phase over that phase's median over the trials (a stall: over 3).", "",
+            "| profile | completed | obstacle contacts a trial | longest phase / its median |", "|---|---|---|---|")
+    for p, r in direct:
+        rep.add(f"| {p} | {int(num(r, 'completed'))}/{int(num(r, 'completion_time_s.n'))} | "
+                f"{fmt(num(r, 'collisions_obstacles.mean'), digits=3)} | "
+                f"{fmt(num(r, 'phase_stall.ratio'))} ({r.get('phase_stall.phase') or '-'}) |")
+    rep.add("")
+    for what, ok in (
+            ("completes at least 9 of 10 trials", lambda r: num(r, "completed") >= 0.9 * num(r, "completion_time_s.n")),
+            ("makes at most 0.5 obstacle contacts a trial", lambda r: num(r, "collisions_obstacles.mean") <= 0.5),
+            ("never stalls (no phase of a trial over 3 times its median)", lambda r: num(r, "phase_stall.ratio") <= 3)):
+        bad = [p for p, r in direct if not ok(r)]
+        rep.verdicts.append((f"The simulated operator {what} in direct control with every profile{where}"
+                             + (f" (not: {', '.join(bad)})" if bad else ""), not bad))
+
+
 def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across operators", where="", png="grasp_profiles.png"):
     """Fig. 4 across operators from one sweep (bench/grasp_profiles.toml; bench/grasp_rotated.toml: the
     rotated scene with the yaw stick, `where` naming it in the verdicts and the figure)."""
@@ -66,6 +90,7 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
     if not rs:
         return
     by = {(method(r), r["operator.profile"]): r for r in rs}
+    operator_alone(rep, [(p, by[("direct", p)]) for p in PROFILES if ("direct", p) in by], where)
     rep.add("The clearing task (3 objects a trial) in every mode with every simulated operator "
             "(docs/grasping.md \"Operator profiles\"). Completion time in s of simulated time (a trial that does not "
             "finish counts with the time limit), mean ± std over the run's trials; Welch t of direct minus "
@@ -149,6 +174,8 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
     for i, m in enumerate(MODES):
         s = series(i)
         pick = [by.get((m, p)) for p in PROFILES]
+        if not any(pick):  # a sweep without this mode
+            continue
         val = lambda key: [num(r, key) if r else math.nan for r in pick]  # noqa: E731
         off = x - 0.4 + (i + 0.5) * w
         axes[0].bar(off, val("completion_time_s.mean"), w, yerr=val("completion_time_s.std"), capsize=3,
@@ -174,54 +201,72 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
     rep.add(f"![Fig. 4 across operators{where}](figures/{png})", "")
 
 
-AXES = ("operator.sigma_depth", "operator.k_margin", "operator.eta", "operator.tau")
+AXES = ("operator.sigma_depth", "operator.k_margin", "operator.eta", "operator.tau", "operator.delay",
+        "task.protective_stop.duration")
 
 
 def sensitivity(rep, figdir):
-    _, rs = sweep_section(rep, "grasp_sensitivity", "### Where the paper's 1.8x holds: the operator model's assumed parameters")
+    """The verdict's sensitivity (bench/grasp_sensitivity.toml): the expert, then each assumed
+    parameter of AXES at a low and a high value with the others at the expert's, both modes."""
+    _, rs = sweep_section(rep, "grasp_sensitivity", "### Where the verdict flips: the operator model's assumed parameters")
     if not rs:
         return
-    cells = {}
+    cells = {}  # (axis or None, value) -> {mode: run}
     for r in rs:
-        cells.setdefault(tuple(r[a] for a in AXES), {})[r["mode"]] = r
-    vals = [sorted({k[i] for k in cells}, key=float) for i in range(len(AXES))]
-    rows_, cols = [(a, b) for a in vals[0] for b in vals[1]], [(a, b) for a in vals[2] for b in vals[3]]
-    ratio = np.full((len(rows_), len(cols)), np.nan)
-    tval = np.full_like(ratio, np.nan)
-    acted = np.full_like(ratio, np.nan)
-    for i, (sd, k) in enumerate(rows_):
-        for j, (eta, tau) in enumerate(cols):
-            c = cells.get((sd, k, eta, tau), {})
-            if "direct" in c and "modulation" in c:
-                ratio[i, j] = num(c["direct"], "completion_time_s.mean") / num(c["modulation"], "completion_time_s.mean")
-                tval[i, j] = welch(c["direct"], c["modulation"])
-                acted[i, j] = activity(c["modulation"], "modulation")
-    ok = ~np.isnan(ratio)
-    reached = ok & (ratio >= PAPER_RATIO) & (tval > 2)
-    faster = ok & (tval > 2)
-    slower = ok & (tval < -2)
-    rep.add(f"Input modulation against direct control with the expert operator over two values of each of "
-            f"{', '.join(AXES)} ({int(ok.sum())} cells; completion time mean over the cell's trials). "
-            f"Direct / modulation ranges {fmt(np.nanmin(ratio))} to {fmt(np.nanmax(ratio))}; modulation is "
-            f"faster beyond the spread (Welch t > 2) in {int(faster.sum())} cells, slower (t < -2) in "
-            f"{int(slower.sum())}, and reaches the paper's {PAPER_RATIO}x in {int(reached.sum())}. Its "
-            f"mechanism acted in {fmt(100 * np.nanmin(acted))} to {fmt(100 * np.nanmax(acted))} % of cycles.", "")
-    rep.verdicts.append((f"The paper's {PAPER_RATIO}x speed-up is reached somewhere in the operator model's assumed "
-                         "parameter space", bool(reached.any())))
+        set_ = [(a, r[a]) for a in AXES if r.get(a) not in (None, "")]
+        cells.setdefault(set_[0] if set_ else (None, ""), {})[r["mode"]] = r
 
-    fig, ax = plt.subplots(figsize=(7.5, 5.5))
-    im = ax.imshow(ratio, cmap="viridis", vmin=min(0.8, np.nanmin(ratio)), vmax=max(PAPER_RATIO, np.nanmax(ratio)))
-    for i in range(len(rows_)):
-        for j in range(len(cols)):
-            if ok[i, j]:
-                mark = "*" if reached[i, j] else ("+" if faster[i, j] else ("-" if slower[i, j] else ""))
-                ax.text(j, i, f"{ratio[i, j]:.2f}{mark}\nt={tval[i, j]:.1f}", ha="center", va="center", fontsize=8,
-                        color="white" if ratio[i, j] < 0.5 * (im.norm.vmin + im.norm.vmax) else "black")
-    ax.set_yticks(range(len(rows_)), [f"σ_depth {float(a) * 1e3:.3g} mm\nk {float(b):.3g}" for a, b in rows_])
-    ax.set_xticks(range(len(cols)), [f"η {float(a):.3g}\nτ {float(b):.3g} s" for a, b in cols])
-    ax.grid(False)
-    fig.colorbar(im, ax=ax, label="direct / modulation completion time")
-    ax.set_title(f"Speed-up of input modulation (* ≥ {PAPER_RATIO}x with t > 2, + faster, - slower)")
+    def cell(key):
+        c = cells.get(key, {})
+        if "direct" not in c or "modulation" not in c:
+            return None
+        d, m = c["direct"], c["modulation"]
+        ratio = num(d, "completion_time_s.mean") / num(m, "completion_time_s.mean")
+        t = welch(d, m)
+        return ratio, t, verdict(t, ratio, activity(m, "modulation")), d, m
+
+    base = cell((None, ""))
+    rows = []  # (axis, value, cell)
+    for a in AXES:
+        for v in sorted({k[1] for k in cells if k[0] == a}, key=float):
+            rows.append((a, v, cell((a, v))))
+    rep.add("Input modulation against direct control with the expert operator, each assumed parameter at a low "
+            "and a high value with the others at the expert's (completion time, mean ± std over the cell's "
+            "trials; Welch t; the verdict as in Fig. 4 across operators).", "")
+    rep.add("| parameter | value | direct (s) | modulation (s) | direct / modulation | Welch t | verdict |",
+            "|---|---|---|---|---|---|---|")
+    for a, v, c in [("the expert", "", base)] + rows:
+        if c is None:
+            continue
+        ratio, t, text, d, m = c
+        rep.add(f"| {a} | {f'{float(v):.3g}' if v != '' else ''} | {fmt(num(d, 'completion_time_s.mean'), num(d, 'completion_time_s.std'))} | "
+                f"{fmt(num(m, 'completion_time_s.mean'), num(m, 'completion_time_s.std'))} | {fmt(ratio)} | "
+                f"{fmt(t)} | {text} |")
+    rep.add("")
+    if base is not None:
+        flips = [f"{a} = {float(v):.3g} ({c[2]})" for a, v, c in rows if c is not None and c[2] != base[2]]
+        rep.add(f"With the expert as it is the verdict is: {base[2]}. "
+                + (f"It flips at {'; '.join(flips)}." if flips else "No single parameter's low or high value flips it."), "")
+    ok = [c for _, _, c in rows if c is not None] + ([base] if base else [])
+    reached = [c for c in ok if c[0] >= PAPER_RATIO and c[1] > 2]
+    rep.verdicts.append((f"The paper's {PAPER_RATIO}x speed-up is reached somewhere in the operator model's assumed "
+                         "parameter space (one parameter at a time)", bool(reached)))
+
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    for i, a in enumerate(AXES):
+        mine = [(v, c) for a_, v, c in rows if a_ == a and c is not None]
+        for j, (v, c) in enumerate(mine):  # low below, high above the parameter's line
+            y = i + (0.18 if j else -0.18)
+            mark = "o" if abs(c[1]) <= 2 or math.isnan(c[1]) else ("^" if c[1] > 2 else "v")
+            ax.plot(c[0], y, mark, color=f"C{j}", ms=7)
+            ax.annotate(f"{float(v):.3g}", (c[0], y), textcoords="offset points", xytext=(7, -3), fontsize=8)
+    if base is not None:
+        ax.axvline(base[0], color="0.4", lw=1, ls="--", label=f"the expert ({fmt(base[0])})")
+    ax.axvline(PAPER_RATIO, color="C3", lw=1, ls=":", label=f"the paper's {PAPER_RATIO}x")
+    ax.set_yticks(range(len(AXES)), [a.split(".")[-1] for a in AXES])
+    ax.set_xlabel("direct / modulation completion time (^ faster, v slower, o no difference beyond the spread)")
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title("Sensitivity of the Fig. 4 verdict, one parameter at a time")
     fig.tight_layout()
     save(fig, os.path.join(figdir, "grasp_sensitivity.png"))
     plt.close(fig)

@@ -213,14 +213,21 @@ double lagrangian_error(Problem& p, const Vec7& x, double sigma, const VecX& lam
   const Mat7 H = p.lagrangian_hessian(sigma, lambda, HessianForm::Exact);
   Mat7 H_fd;
   const double h = 1e-5;
+  // J_g^T lambda, and nothing without constraints (an empty J_g has no storage: Eigen's product
+  // would offset its null pointer, which UBSan rightly refuses).
+  const auto grad_L = [&] {
+    Vec7 g = sigma * p.gradient();
+    if (p.n_constraints() > 0) g += p.g_jac().transpose() * lambda;
+    return g;
+  };
   for (int i = 0; i < kArmDof; ++i) {
     Vec7 xp = x, xm = x;
     xp[i] += h;
     xm[i] -= h;
     p.eval(xp);
-    H_fd.col(i) = sigma * p.gradient() + p.g_jac().transpose() * lambda;
+    H_fd.col(i) = grad_L();
     p.eval(xm);
-    H_fd.col(i) -= sigma * p.gradient() + p.g_jac().transpose() * lambda;
+    H_fd.col(i) -= grad_L();
   }
   H_fd /= 2 * h;
   return (H - H_fd).cwiseAbs().maxCoeff() / std::max(1.0, H_fd.cwiseAbs().maxCoeff());

@@ -318,11 +318,11 @@ TEST(Operator, MarginRuleBoundsTheSpeedTowardsASolid) {
   EXPECT_NEAR(v_rel.y(), 0.01 / react, 1e-9);
 }
 
-// Direct control, every profile, a few short trials: all but at most one complete, and the robot
-// stops at a collision (a stop for every trial with collisions, never more stops than onsets).
-// Issue 21 also asks for at most 0.5 obstacle contacts a trial and no phase longer than 3 times
-// its median: the model does not meet those for every profile yet (docs/grasping.md "The careful
-// operator"), so they are printed here, not asserted.
+// Direct control, every profile, a few short trials: all but at most one complete, the robot
+// stops at a collision (a stop for every trial with collisions, never more stops than onsets), and
+// no phase of a trial lasts more than 3 times its median over the trials (no stall). Issue 21 also
+// asks for at most 0.5 obstacle contacts a trial: the noisy profile is above it (docs/grasping.md
+// "The careful operator"), so the contacts are printed here, not asserted.
 TEST(Operator, CompletesInDirectControlAndStopsAtCollisions) {
   const int trials = 3;
   for (const std::string& profile : operator_profile_names()) {
@@ -345,16 +345,12 @@ TEST(Operator, CompletesInDirectControlAndStopsAtCollisions) {
       ops.push_back(r.operation);
     }
     EXPECT_GE(completed, trials - 1) << profile;
-    std::printf("%s: %d/%d completed, %.2f obstacle contacts a trial\n", profile.c_str(), completed, trials,
-                static_cast<double>(obstacles) / trials);
-    for (const char* ph : {"approach", "descend", "close", "lift", "carry", "release"}) {
-      const std::string k = std::string("phase_time_") + ph + "_s";
-      std::vector<double> v;
-      for (const auto& o : ops) v.push_back(o[k].get<double>());
-      const double med = stats_median(v);
-      for (double x : v)
-        if (x > 3 * med) std::printf("  %s: a trial's %s took %.1f s, median %.1f s\n", profile.c_str(), ph, x, med);
-    }
+    // No stall (issue 21): no trial spends more than 3 times the trials' median in any phase.
+    const nlohmann::json stall = grasp_phase_stall(ops);
+    EXPECT_LE(stall["ratio"].get<double>(), 3.0) << profile << ": " << stall["phase"].get<std::string>();
+    std::printf("%s: %d/%d completed, %.2f obstacle contacts a trial, longest phase %.2fx its median (%s)\n",
+                profile.c_str(), completed, trials, static_cast<double>(obstacles) / trials,
+                stall["ratio"].get<double>(), stall["phase"].get<std::string>().c_str());
   }
 }
 

@@ -23,12 +23,9 @@ namespace sa {
 
 namespace {
 
-// The sweeps, in bench/: the paper's figures first, then those that go beyond it. Not yet here:
-// bench/grasp_rotated.toml (docs/grasping.md "Yaw control and the rotated scene": blending deadlocks
-// there, a defect of the baseline to fix before its comparison counts, and the sweep would add
-// about 13 minutes to the main job).
-const char* const kSweeps[] = {
-    "fig6", "fig7", "fig4", "walls", "g_a_eval", "history", "spray_tradeoff", "grasp_profiles", "grasp_sensitivity"};
+// The sweeps, in bench/: the paper's figures first, then those that go beyond it.
+const char* const kSweeps[] = {"fig6",    "fig7",           "fig4",           "walls",         "g_a_eval",
+                               "history", "spray_tradeoff", "grasp_profiles", "grasp_rotated", "grasp_sensitivity"};
 
 struct ReproduceArgs {
   bool quick = false, fresh = false, figures = true;

@@ -1,5 +1,6 @@
 #include "grasp/grasp_experiment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -294,6 +295,21 @@ TrialResult GraspTrial::run(int trial, std::uint64_t seed, const std::function<v
   return r;
 }
 
+nlohmann::json grasp_phase_stall(const std::vector<nlohmann::json>& trials) {
+  nlohmann::json worst = {{"ratio", 0.0}, {"phase", ""}};
+  for (const char* ph : {"approach", "descend", "close", "lift", "carry", "release"}) {
+    const std::string key = std::string("phase_time_") + ph + "_s";
+    std::vector<double> t;
+    for (const nlohmann::json& r : trials)
+      if (r.contains(key)) t.push_back(r[key].get<double>());
+    const double med = t.empty() ? 0.0 : stats_median(t);
+    if (!(med > 0)) continue;
+    const double ratio = *std::max_element(t.begin(), t.end()) / med;
+    if (ratio > worst["ratio"].get<double>()) worst = {{"ratio", ratio}, {"phase", ph}};
+  }
+  return worst;
+}
+
 namespace {
 
 nlohmann::json result_json(const TrialResult& r) {
@@ -433,6 +449,7 @@ class GraspRun final : public ExperimentJob {
         if (t[key].is_number()) v.push_back(t[key].get<double>());
       metrics[key] = mean_std(v);
     }
+    metrics["phase_stall"] = grasp_phase_stall(per_trial_);
     std::vector<double> iters;
     for (const nlohmann::json& t : per_trial_) iters.push_back(t["solver"]["iterations_mean"].get<double>());
     metrics["solver_iterations"] = mean_std(iters);
@@ -458,7 +475,7 @@ class GraspRun final : public ExperimentJob {
   std::uint64_t seed_;
   std::unique_ptr<GraspSetup> g_;
   Image start_;  // trial 1 before it starts, for scene.png
-  nlohmann::json per_trial_ = nlohmann::json::array();
+  std::vector<nlohmann::json> per_trial_;
   int completed_ = 0;
   std::string failure_;  // the first trial's instability
 };

@@ -92,6 +92,12 @@ class GraspRecorder final : public Recorder {
 // (mean over the turns followed) and the turns not followed; the MaxEnt distribution's entropy.
 void prediction_summary(const Recorder& rec, nlohmann::json& out);
 
+// Whether the operator stalled in some trial (issue 21: no stall is at most 3): of each phase it
+// moves or waits in (approach to release), the longest time a trial spent in it over the median
+// over the trials (operator_summary's phase_time_*_s); {"ratio", "phase"} of the largest. A careful
+// operator is slower in every trial alike; a stall is one trial's phase far beyond the others'.
+nlohmann::json grasp_phase_stall(const std::vector<nlohmann::json>& trials);
+
 // One trial's plug points, composed. Tests drive it; the grasp experiment runs one per trial.
 struct GraspTrial {
   GraspEnv env;

@@ -119,6 +119,7 @@ OperatorModel::OperatorModel(const OperatorParams& p, const GraspScene& s, std::
       yaw_ctl_(p.controls == "translation_yaw"),
       route_(route) {
   bias_.resize(s.objects.size());
+  given_up_.assign(s.objects.size(), 0);
   for (Vec3& b : bias_) b = bias(p_.sigma_lateral, p_.sigma_depth);
   static_bias_.resize(static_cast<std::size_t>(std::max(0, static_shapes)));
   for (Vec3& b : static_bias_) b = bias(p_.sigma_lateral, p_.sigma_depth);
@@ -235,14 +236,22 @@ double OperatorModel::yaw_to(const OperatorView& v) {
 
 void OperatorModel::next_object(const OperatorView& v) {
   attempts_ = 0;
+  phase_ = Phase::Approach;
   while (next_ < order_.size() && v.placed[order_[next_]]) ++next_;
-  if (next_ >= order_.size()) {
-    phase_ = Phase::Done;
-    target_ = -1;
+  if (next_ < order_.size()) {
+    target_ = order_[next_++];
     return;
   }
-  target_ = order_[next_++];
-  phase_ = Phase::Approach;
+  // Through the colour order, it looks over the table once more, as a person does before calling
+  // it done: an object that is not in the bin after all (a drop that did not land, one knocked out)
+  // is gone for again, in the order, unless it has given up on it.
+  for (int k : order_)
+    if (!v.placed[k] && !given_up_[k]) {
+      target_ = k;
+      return;
+    }
+  phase_ = Phase::Done;
+  target_ = -1;
 }
 
 Vec3 OperatorModel::drop_point(const OperatorView& v) {
@@ -285,8 +294,10 @@ void OperatorModel::to_stick(const Vec3& v, double w, OperatorCommand& c) {
 void OperatorModel::retry_or_next(const OperatorView& view) {
   ++failures_;
   grip_ = false;
-  if (attempts_ >= p_.max_attempts) next_object(view);
-  else {
+  if (attempts_ >= p_.max_attempts) {
+    given_up_[target_] = 1;
+    next_object(view);
+  } else {
     phase_ = Phase::Approach;
     phase_t0_ = view.t;
   }
@@ -335,6 +346,15 @@ void OperatorModel::begin_stop(const OperatorView& view) {
     resume_ = phase_;
     stop_t0_ = view.t;
   }
+  // A collision on the way down to the object says where its aim is off: it goes back above the
+  // object with its aim moved away from what it touched (the contact normal's horizontal part, by
+  // the lateral error the grasp tolerates), instead of coming down on the same spot.
+  if (resume_ == Phase::Descend && target_ >= 0) {
+    resume_ = Phase::Approach;
+    Vec3 n = view.contact_n;
+    n.z() = 0;
+    if (n.norm() > 1e-6) bias_[static_cast<std::size_t>(target_)] += p_.tol_grasp * n.normalized();
+  }
   phase_ = Phase::Stopped;
   backoff_t0_ = -1;
   stop_n_ = view.contact_n;
@@ -346,28 +366,37 @@ void OperatorModel::begin_stop(const OperatorView& view) {
   }
 }
 
+bool OperatorModel::fell_off(const OperatorView& view, const Vec3& obj) {
+  // Below the table top it fell off the table (on the way down to it too): out of reach, it gives
+  // up on it.
+  if (obj.z() >= s_.table_z) return false;
+  attempts_ = p_.max_attempts;
+  retry_or_next(view);
+  return true;
+}
+
 OperatorModel::Motion OperatorModel::approach(const OperatorView& view, const Vec3& tcp, double room) {
   grip_ = false;
   const Vec3 obj = perceived_object(view, target_);
-  if (obj.z() < s_.table_z) {  // it fell off the table: out of reach, it gives up on it
-    attempts_ = p_.max_attempts;
-    retry_or_next(view);
-    return {};
-  }
+  if (fell_off(view, obj)) return {};
   const Vec3 goal = obj + Vec3(0, 0, p_.approach_height);
   const Vec3 e = goal - tcp;
   // Over the object's surroundings the grasp itself brings the fingers near its neighbours:
   // there it accepts the grasp's tolerance as its margin, as in the descent.
   const double near = e.head<2>().norm() < route_.side ? std::max(room, p_.tol_grasp) : room;
   Motion m{velocity_to(tcp, route_to(view, tcp, goal, route_.depth, -1), near, view.clearance_n), yaw_to(view)};
-  if (e.head<2>().norm() < grasp_tolerance(view) + capture() && std::abs(e.z()) < p_.tol_coarse && yaw_aligned())
+  // Above the object is above it at any height up to the approach point's: a tool that is already
+  // lower (brought there by the assistance, or by a failed grasp) comes down from where it is.
+  if (e.head<2>().norm() < grasp_tolerance(view) + capture() && e.z() > -p_.tol_coarse && yaw_aligned())
     enter(Phase::Descend, view.t);
   return m;
 }
 
 OperatorModel::Motion OperatorModel::descend(const OperatorView& view, const Vec3& tcp, double room) {
   grip_ = false;
-  Vec3 goal = perceived_object(view, target_) + Vec3(0, 0, p_.grasp_offset);
+  const Vec3 obj = perceived_object(view, target_);
+  if (fell_off(view, obj)) return {};
+  Vec3 goal = obj + Vec3(0, 0, p_.grasp_offset);
   // It brings the open fingertips down to the table, not onto it.
   goal.z() = std::max(goal.z(), s_.table_z + route_.depth + p_.tol_grasp);
   Motion m{velocity_to(tcp, goal, std::max(room, p_.tol_grasp), view.clearance_n), yaw_to(view)};
@@ -413,7 +442,9 @@ OperatorModel::Motion OperatorModel::carry(const OperatorView& view, const Vec3&
   Motion m{velocity_to(tcp, route_to(view, tcp, goal, depth, target_), room, view.clearance_n), 0};
   if (perceived_object(view, target_).z() < tcp.z() - 0.1) {  // dropped on the way
     retry_or_next(view);
-  } else if ((goal - tcp).norm() < p_.tol_coarse) {
+  } else if ((goal - tcp).norm() < p_.tol_coarse && speed_ * (p_.delay + p_.latency) < p_.tol_coarse) {
+    // Over the drop spot and slow enough that the opening, reaching the robot after its reaction,
+    // still finds the tool there: an object let go in passing is thrown.
     enter(Phase::Release, view.t);
   }
   return m;
@@ -469,6 +500,9 @@ OperatorCommand OperatorModel::send(const Motion& m) {
 OperatorCommand OperatorModel::step(const OperatorView& view) {
   const Vec3 tcp = view.tcp + p_.sigma_look * Vec3(n01_(rng_), n01_(rng_), n01_(rng_));
   const double room = perceive(view);
+  // The tool's speed as it is seen move (motion is judged well; the position's bias cancels).
+  if (view.t > 0) speed_ = (view.tcp - tcp_last_).norm() / dt_;
+  tcp_last_ = view.tcp;
   e_yaw_ = 0;
   if (view.collision && phase_ != Phase::Done) begin_stop(view);
   if (phase_ != Phase::Done && phase_ != Phase::Carry && phase_ != Phase::Release && phase_ != Phase::Stopped &&

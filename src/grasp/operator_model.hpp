@@ -16,7 +16,10 @@
 //     (n.w)^2) + sigma_depth^2 (n.w)^2).
 //  2. Plan (the colour order is known only to the operator): for each object, go above it, come
 //     down, close, lift (a grasp that did not lift the object is a failure: open, retry), carry
-//     over the emptiest quarter of the bin, open, next.
+//     over the emptiest quarter of the bin, open once over it and slow (speed x reaction within
+//     tol_coarse), next; through the order, it looks over the table once more and goes again for
+//     any object not in the bin (a drop that did not land) it has not given up on. Above an object
+//     is above it at any height up to the approach point's: from lower it comes down from there.
 //  3. Speed. Alignment by Fitts' law, closed loop: v = k e with k = ln 2 / b (an exponential
 //     approach from D to within W takes b log2(D/W)); W over an object is what the grasp leaves
 //     for the lateral error (tol_grasp with the fingers across the narrow side, less what a box
@@ -40,7 +43,8 @@
 //     every mode); the operator stops (what it had sent before is dropped with the stop), waits
 //     while the robot holds and then, its decisions reaching the robot after its reaction time,
 //     backs away along the contact's normal until it is outside its margin (at most
-//     backoff_time), and goes on with what it was doing.
+//     backoff_time), and goes on with what it was doing; after a collision on the way down to
+//     the object it goes back above it, its aim moved away from the contact by tol_grasp.
 //  5. Gamepad: the velocity becomes stick deflections (v / v_max per axis), signal-dependent
 //     motor noise (sigma_motor |a| + sigma_tremor), saturation at 1 and a dead zone.
 //  5b. Yaw (operator.controls = "translation_yaw", a second stick): in the approach and the
@@ -217,11 +221,13 @@ class OperatorModel {
   void to_stick(const Vec3& v, double w, OperatorCommand& c);
   Vec3 drop_point(const OperatorView& v);
   void trust(const OperatorView& v, double c, double sigma);
+  bool fell_off(const OperatorView& view, const Vec3& obj);
 
   OperatorParams p_;
   const GraspScene& s_;
   std::vector<int> order_;
   std::size_t next_ = 0;
+  std::vector<char> given_up_;  // per object: its attempts are spent (or it fell off the table)
   double dt_, k_fitts_;
   AssistanceMeasure a_;
   Vec3 w_;  // view axis
@@ -239,6 +245,8 @@ class OperatorModel {
   bool grip_ = false;
   // Reliance.
   double rho_ = 0, m_req_ = 0, c_perc_ = 0;
+  Vec3 tcp_last_ = Vec3::Zero();
+  double speed_ = 0;  // m/s, the tool's, last cycle
   bool close_ = false;
   int approaches_ = 0;
   double gamma_ = 1;
