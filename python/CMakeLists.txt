@@ -10,7 +10,8 @@
 set_target_properties(sabench_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set(SABENCH_PY_DIR ${PROJECT_BINARY_DIR}/python/sabench)
 # NO_EXTRAS: no link-time optimisation of the whole library into the module (minutes of linking).
-pybind11_add_module(_sabench MODULE NO_EXTRAS module.cpp convert.cpp arbiter.cpp env.cpp)
+pybind11_add_module(_sabench MODULE NO_EXTRAS module.cpp convert.cpp arbiter.cpp seat.cpp grasp_env.cpp
+                                               spray_env.cpp)
 target_link_libraries(_sabench PRIVATE sabench_lib)
 target_compile_options(_sabench PRIVATE ${SABENCH_WARNINGS})
 set_target_properties(_sabench PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SABENCH_PY_DIR})

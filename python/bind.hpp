@@ -1,7 +1,8 @@
 #pragma once
 // The Python module _sabench (python/sabench/ wraps it; docs/python.md): what the binding files
 // share. One file a concept: module.cpp (run, the experiments, the errors), arbiter.cpp (an arbiter
-// written in Python), env.cpp (the environment's two seats).
+// written in Python), seat.cpp (what the environments share), grasp_env.cpp and
+// spray_env.cpp (the environments and their seats).
 #include <cstdint>
 #include <string>
 
@@ -25,6 +26,7 @@ Settings settings_make(const std::string& name, const Schema& schema, const pyb:
 Schema schema_make(const std::string& name);
 
 void bind_arbiter(pyb::module_& m);
-void bind_env(pyb::module_& m);
+void bind_grasp_env(pyb::module_& m);
+void bind_spray_env(pyb::module_& m);
 
 }  // namespace sa::py

@@ -22,6 +22,7 @@ pyb::tuple run(const std::string& name, const pyb::dict& config, std::uint64_t s
   std::vector<std::string> records;
   RunView view;
   view.progress = progress;
+  view.trial_lines = progress;  // quiet unless asked: the trial lines are the command line's
   view.on_trial = [&](int, const ExperimentTrial& t) { records.push_back(t.recorder().csv()); };
   const ExperimentResult r = experiment_run(name, s, seed, out_dir, false, view);
   return pyb::make_tuple(r.metrics.dump(), records, r.failure);
@@ -47,5 +48,6 @@ PYBIND11_MODULE(_sabench, m) {
   m.def("schema", [](const std::string& name) { return sa::schema_json(py::schema_make(name)).dump(); });
   m.def("version", [] { return sa::build_info().version; });
   py::bind_arbiter(m);
-  py::bind_env(m);
+  py::bind_grasp_env(m);
+  py::bind_spray_env(m);
 }

@@ -7,6 +7,7 @@
 - run(experiment, config, seed): one run of an experiment, as `sabench EXPERIMENT` runs it;
 - GraspEnv(seat, config): an episode with Gymnasium's conventions, from the operator's seat
   (the action is the gamepad's velocity and grip) or the arbiter's (the action is u_t);
+- SprayEnv(seat, config): a spraying job one cycle a step, from the arbiter's seat;
 - register_arbiter(name, fn): an arbiter written in Python, a value of `mode` like a C++ one;
 - load(path): a sweep's runs.csv and summaries.
 
@@ -38,7 +39,7 @@ if not os.environ.get("SABENCH_DATA_DIR") and _data_dir():
 from . import _sabench  # noqa: E402
 from ._sabench import ArbiterInput, InputError, RunError  # noqa: E402,F401
 from .run import Run, run, experiments, schema  # noqa: E402,F401
-from .env import Box, GraspEnv  # noqa: E402,F401
+from .env import Box, GraspEnv, SprayEnv  # noqa: E402,F401
 from .results import Sweep, load  # noqa: E402,F401
 from . import pilots  # noqa: E402,F401
 

@@ -1,4 +1,5 @@
-"""The grasping environment with Gymnasium's conventions, in two seats (docs/python.md).
+"""The environments with Gymnasium's conventions: GraspEnv in two seats, SprayEnv in the arbiter's
+(docs/python.md).
 
 No gymnasium import is needed: the spaces are Box objects with shape, low, high, dtype, sample()
 and contains(), as gymnasium.spaces.Box has them.
@@ -51,7 +52,47 @@ def _xyz(name):
     return [f"{name}_x", f"{name}_y", f"{name}_z"]
 
 
-class GraspEnv:
+class _Env:
+    """What both environments share: Gymnasium's reset/step over a seat of the C++ core."""
+
+    metadata = {"render_modes": []}
+    render_mode = None
+
+    def __init__(self, core, seat):
+        self._core = core
+        self.seat = seat
+        self.observation_space = Box(core.observation_low, core.observation_high)
+        self.action_space = Box(core.action_low, core.action_high)
+        self.dt = core.dt
+        self._seed = None
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def reset(self, *, seed=None, options=None):
+        """A new episode from the home posture; seed: the trial's seed, default the last one plus 1
+        (1 at first). Returns (observation, info)."""
+        if seed is None:
+            seed = 1 if self._seed is None else self._seed + 1
+        self._seed = int(seed)
+        self.action_space.seed(self._seed)
+        return self._core.reset(self._seed)
+
+    def step(self, action):
+        """One control cycle. Returns (observation, reward, terminated, truncated, info). The action
+        is clipped into action_space's bounds."""
+        return self._core.step(np.asarray(action, dtype=np.float64).reshape(-1))
+
+    def record(self):
+        """The episode's per-cycle record so far (the run's CSV columns, docs/fields.md)."""
+        return table(self._core.record())
+
+    def close(self):
+        self._core.close()
+
+
+class GraspEnv(_Env):
     """The grasping task (clear the table into the bin) one 50 Hz control cycle a step.
 
     seat="operator": the action is the operator's gamepad, [v_x, v_y, v_z, grip] (m/s, world frame;
@@ -67,17 +108,9 @@ class GraspEnv:
     (sabench config grasp), e.g. {"task.objects": 1, "run.time_limit": 30}.
     """
 
-    metadata = {"render_modes": []}
-    render_mode = None
-
     def __init__(self, seat="operator", config=None):
-        self._core = _sabench.GraspSeat(dict(config or {}), seat)
-        self.seat = seat
-        self.observation_space = Box(self._core.observation_low, self._core.observation_high)
-        self.action_space = Box(self._core.action_low, self._core.action_high)
-        self.dt = self._core.dt
+        super().__init__(_sabench.GraspSeat(dict(config or {}), seat), seat)
         self.order = list(self._core.order)  # the objects to clear (indices of obj<k>), in task.order
-        self._seed = None
         if seat == "operator":
             n = (len(self._core.observation_low) - 9) // 4
             names = _xyz("phi") + ["held", "clearance_m", "protective_stop"]
@@ -90,36 +123,47 @@ class GraspEnv:
                                       + ["confidence", "goal", "held"])
             self.action_names = ["u_x", "u_y", "u_z"]
 
-    @property
-    def unwrapped(self):
-        return self
-
-    def reset(self, *, seed=None, options=None):
-        """A new episode from the home posture; seed: the trial's seed (the simulated operator's),
-        default the last one plus 1 (1 at first). Returns (observation, info)."""
-        if seed is None:
-            seed = 1 if self._seed is None else self._seed + 1
-        self._seed = int(seed)
-        self.action_space.seed(self._seed)
-        return self._core.reset(self._seed)
-
-    def step(self, action):
-        """One control cycle. Returns (observation, reward, terminated, truncated, info). The action
-        is clipped into action_space's bounds."""
-        return self._core.step(np.asarray(action, dtype=np.float64).reshape(-1))
-
-    def record(self):
-        """The episode's per-cycle record so far (trial_<n>.csv's columns, docs/fields.md)."""
-        return table(self._core.record())
-
     def result(self):
         """Once the episode ended: its results (completed, completion_time_s, objects_placed,
-        collisions, ...), as the run's metrics.json has them per trial; {} before."""
+        collisions, ..., cycles_digest: a one-trial run's), as the run's metrics.json has them per
+        trial; {} before."""
         r = dict(self._core.result())
         for k in ("solver", "activity"):  # activity_summary and solver_summary, as JSON
             if k in r:
                 r[k] = json.loads(r[k])
         return r
 
-    def close(self):
-        self._core.close()
+
+class SprayEnv(_Env):
+    """The spraying job (paper Sec. V-B, VI-B) one 50 Hz control cycle a step, in the arbiter's seat.
+
+    The action is u_t (m this cycle; the target is p_t = phi_t + u_t put back onto the wall), given
+    the raster operator's h_t, phi_t, the task's policy (spray_policy: towards the nearest
+    under-covered part of the wall within reach) and e_{0:t} near phi_t in the observation;
+    history() is all of e_{0:t}. reward: the material laid usefully on the target this cycle
+    (thickness up to h*) as a share of what the whole target needs, minus the material that missed
+    the target this cycle as a share of the job's (docs/python.md). terminated: the raster sprayed
+    to its end; truncated: the simulation became unstable. config: the spray experiment's keys
+    (sabench config spray), e.g. {"operator.points": 60, "operator.rows": 2}.
+    """
+
+    def __init__(self, seat="arbiter", config=None):
+        super().__init__(_sabench.SpraySeat(dict(config or {}), seat), seat)
+        self.standoff = self._core.standoff            # delta*, m (StandoffDist's target)
+        self.avoid_radius = self._core.avoid_radius    # r of the constraint's rows, m
+        self.approach_cycles = self._core.approach_cycles
+        self.points = self._core.points                # the raster's spraying cycles
+        self.observation_names = (_xyz("phi") + _xyz("h") + _xyz("policy_step") + _xyz("policy_point")
+                                  + ["confidence", "spray", "standoff_m", "angle_rad", "e_count", "e_near"]
+                                  + _xyz("e_nearest"))
+        self.action_names = ["u_x", "u_y", "u_z"]
+
+    def history(self):
+        """e_{0:t}: the sprayed points the arbiters see (after history.delay), an (n, 3) array."""
+        return self._core.history()
+
+    def result(self):
+        """Once the episode ended: stop_reason, cycles, coverage (metrics.json's "coverage": coverage,
+        overlap, thickness_cv, overspray, ...) and cycles_digest (the run's, for the same job); {} before."""
+        r = self._core.result()
+        return json.loads(r) if r else {}

@@ -22,7 +22,7 @@ struct ExperimentArgs {
   int trials = 0;                            // 0: run.trials as the config has it
   std::map<std::string, std::string> flags;  // the experiment's shorthands, by flag
   bool check = false;
-  RunView view{true, ""};
+  RunView view{true, true, ""};
 };
 
 void run_experiment(const ExperimentDef& def, const ExperimentArgs& a) {

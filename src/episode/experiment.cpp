@@ -1,6 +1,7 @@
 #include "episode/experiment.hpp"
 
 #include <filesystem>
+#include <iostream>
 #include <stdexcept>
 
 #include "arbiter/arbiter.hpp"
@@ -135,6 +136,8 @@ ExperimentResult experiment_run(const ExperimentDef& def, Settings& s, std::uint
     bar.update((i + 1) * cycles);
     if (i == 0) video.close();
     trajectories += job->after(i, *trial, out, renderer.get());
+    if (view.trial_lines)
+      if (const std::string line = job->trial_line(i); !line.empty()) std::cout << line << "\n" << std::flush;
     if (view.on_trial) view.on_trial(i, *trial);
   }
   bar.finish();

@@ -45,8 +45,9 @@ class ExperimentTrial;
 // What a run shows and records besides its results (command-line flags, not config keys: they
 // change no result).
 struct RunView {
-  bool progress = false;  // progress on stderr (util/progress.hpp)
-  std::string video;      // FILE.mp4: a video of the (first) episode at 25 frames per simulated second
+  bool progress = false;    // progress on stderr (util/progress.hpp)
+  bool trial_lines = true;  // each trial's line on stdout (ExperimentJob::trial_line): the command line's
+  std::string video;        // FILE.mp4: a video of the (first) episode at 25 frames per simulated second
   // After each trial's files: the trial (its record, in memory), e.g. for the Python package.
   std::function<void(int i, const ExperimentTrial& t)> on_trial = {};
 };
@@ -118,6 +119,12 @@ class ExperimentJob {
   // The trial's files into out and its result kept; returns its trajectory for the run's digest
   // (its record without the clocks: any change of any cycle changes the digest).
   virtual std::string after(int i, ExperimentTrial& t, OutputDir& out, OffscreenRenderer* r) = 0;
+  // The line experiment_run prints on stdout after after(i) (RunView::trial_lines), "" for none:
+  // what trial i did, in a sentence.
+  virtual std::string trial_line(int i) const {
+    (void)i;
+    return "";
+  }
   virtual bool stop() const { return false; }  // no further trials (one became unstable)
   // After the last trial: the run's files besides metrics.json into out, and its metrics.
   virtual nlohmann::json finish(OutputDir& out, OffscreenRenderer* r) = 0;

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <iostream>
+#include <sstream>
 
 #include "arbiter/arbiter.hpp"
 #include "render/offscreen.hpp"
@@ -405,12 +405,14 @@ class GraspRun final : public ExperimentJob {
     const GraspTally& c = r.tally;
     completed_ += r.completed ? 1 : 0;
     if (failure_.empty() && r.stop_reason.rfind("simulation unstable", 0) == 0) failure_ = r.stop_reason;
-    std::cout << "trial " << (i + 1) << "/" << p.common.trials << " (" << p.common.mode << "): " << r.stop_reason
-              << ", " << c.objects_placed << "/" << c.objects_target << " placed, time " << r.completion_time
-              << " s, collisions " << c.collisions() << " (" << c.onsets[kObstacle] << " obstacles, " << c.onsets[kBin]
-              << " bin, " << c.onsets[kObject] << " objects, " << c.onsets[kTable] << " table; "
-              << c.target_table_onsets << " fingers on the table at the target, not counted), min clearance "
-              << c.min_clearance_all() << " m, grasps " << c.grasp_attempts << " (" << c.grasp_failures << " failed)\n";
+    std::ostringstream line;
+    line << "trial " << (i + 1) << "/" << p.common.trials << " (" << p.common.mode << "): " << r.stop_reason << ", "
+         << c.objects_placed << "/" << c.objects_target << " placed, time " << r.completion_time << " s, collisions "
+         << c.collisions() << " (" << c.onsets[kObstacle] << " obstacles, " << c.onsets[kBin] << " bin, "
+         << c.onsets[kObject] << " objects, " << c.onsets[kTable] << " table; " << c.target_table_onsets
+         << " fingers on the table at the target, not counted), min clearance " << c.min_clearance_all()
+         << " m, grasps " << c.grasp_attempts << " (" << c.grasp_failures << " failed)";
+    line_ = line.str();
     return trial.rec.csv(/*timing=*/false);
   }
 
@@ -451,13 +453,15 @@ class GraspRun final : public ExperimentJob {
     return metrics;
   }
 
+  std::string trial_line(int) const override { return line_; }
   std::string failure() const override { return failure_.empty() ? "" : "a trial stopped: " + failure_; }
 
  private:
   const Settings& s_;
   std::uint64_t seed_;
   std::unique_ptr<GraspSetup> g_;
-  Image start_;  // trial 1 before it starts, for scene.png
+  std::string line_;  // the last trial's line
+  Image start_;       // trial 1 before it starts, for scene.png
   nlohmann::json per_trial_ = nlohmann::json::array();
   int completed_ = 0;
   std::string failure_;  // the first trial's instability

@@ -48,74 +48,41 @@ Schema spray_schema() {
   return s;
 }
 
+SprayTrial::SprayTrial(const SpraySetup& g, const Settings& s, const std::vector<Vec2>& input,
+                       std::unique_ptr<Arbiter> arb)
+    : env(g.m.get(), g.arm, g.nozzle, g.wall, g.p.task.psi, g.p.dep, g.p.common.dt),
+      task(env, g.p.task),
+      op(env.wall(), input, g.p.op.approach_cycles),
+      arbiter(arb ? std::move(arb) : arbiter_make(g.p.common.mode, s)),
+      solver(solver_make(g.p.common.solver)),
+      rec(env, task, op),
+      episode(env, op, *arbiter, task, *solver, rec),
+      // The video's colour scale: twice the thickness a perfectly uniform job would lay, so
+      // overlap shows bright.
+      h_video_(2 * g.p.dep.Q * g.p.common.dt * static_cast<double>(input.size()) / g.wall.target.area()) {}
+
+std::vector<Marker> SprayTrial::markers() const {
+  return coverage_markers(env.deposition().grid(), env.wall(), 0.025, h_video_);
+}
+
+std::vector<std::string> SprayRecorder::extra_columns() const {
+  return {"h_u_m", "h_v_m", "phi_u_m", "phi_v_m", "p_u_m", "p_v_m", "standoff_m", "angle_deg", "off_wall"};
+}
+
+void SprayRecorder::extra(const Cycle& c, std::vector<double>& v) const {
+  const Vec2 phi = wall_chart(env_.wall(), c.phi);
+  v = {op_.h_uv().x(),
+       op_.h_uv().y(),
+       phi.x(),
+       phi.y(),
+       task_.p_uv().x(),
+       task_.p_uv().y(),
+       env_.standoff(),
+       env_.angle() * 180 / M_PI,
+       env_.off_wall() ? 1.0 : 0.0};
+}
+
 namespace {
-
-// The spraying columns besides the common ones: chart coordinates of h_t, phi_t and p_t, and the
-// nozzle's standoff and angle.
-class SprayRecorder final : public Recorder {
- public:
-  SprayRecorder(const SprayEnv& env, const SprayTask& task, const RasterOperator& op)
-      : env_(env), task_(task), op_(op) {}
-
- protected:
-  std::vector<std::string> extra_columns() const override {
-    return {"h_u_m", "h_v_m", "phi_u_m", "phi_v_m", "p_u_m", "p_v_m", "standoff_m", "angle_deg", "off_wall"};
-  }
-  void extra(const Cycle& c, std::vector<double>& v) const override {
-    const Vec2 phi = wall_chart(env_.wall(), c.phi);
-    v = {op_.h_uv().x(),
-         op_.h_uv().y(),
-         phi.x(),
-         phi.y(),
-         task_.p_uv().x(),
-         task_.p_uv().y(),
-         env_.standoff(),
-         env_.angle() * 180 / M_PI,
-         env_.off_wall() ? 1.0 : 0.0};
-  }
-
- private:
-  const SprayEnv& env_;
-  const SprayTask& task_;
-  const RasterOperator& op_;
-};
-
-// One trial's plug points, composed: every trial of a spraying run is the same job (the same
-// input and seed), so that only the clocks differ between them (the paper's Fig. 7 protocol).
-class SprayTrial final : public ExperimentTrial {
- public:
-  SprayTrial(const mjModel* m, const Arm& arm, int nozzle, const Wall& wall, const SprayParams& p, const Settings& s,
-             const std::vector<Vec2>& input)
-      : env(m, arm, nozzle, wall, p.task.psi, p.dep, p.common.dt),
-        task(env, p.task),
-        op(env.wall(), input, p.op.approach_cycles),
-        arbiter(arbiter_make(p.common.mode, s)),
-        solver(solver_make(p.common.solver)),
-        rec(env, task, op),
-        episode(env, op, *arbiter, task, *solver, rec),
-        // The video's colour scale: twice the thickness a perfectly uniform job would lay, so
-        // overlap shows bright.
-        h_video_(2 * p.dep.Q * p.common.dt * static_cast<double>(input.size()) / wall.target.area()) {}
-
-  void run(const std::function<void(const Cycle&)>& on_cycle) override { end = episode.run({}, on_cycle); }
-  const mjData* data() const override { return env.data(); }
-  const Recorder& recorder() const override { return rec; }
-  std::vector<Marker> markers() const override {
-    return coverage_markers(env.deposition().grid(), env.wall(), 0.025, h_video_);
-  }
-
-  SprayEnv env;
-  SprayTask task;
-  RasterOperator op;
-  std::unique_ptr<Arbiter> arbiter;
-  std::unique_ptr<Solver> solver;
-  SprayRecorder rec;
-  Episode episode;
-  EpisodeEnd end;
-
- private:
-  double h_video_;
-};
 
 std::string timing_csv(const std::vector<std::vector<CycleRow>>& reps) {
   std::string t =
@@ -196,38 +163,39 @@ ActingDefaults spray_resolve(Settings& s, const mjModel* m) {
   return d;
 }
 
+std::unique_ptr<SpraySetup> spray_setup(Settings& s) {
+  auto g = std::make_unique<SpraySetup>();
+  g->m = scene_load(std::get<std::string>(*s.get("scene")));
+  g->arm = arm_make(g->m.get());
+  g->nozzle = scene_id(g->m.get(), mjOBJ_SITE, "nozzle");
+  g->wall = wall_from_model(g->m.get());
+  g->acting = spray_resolve(s, g->m.get());
+  s.read([&](KeyVisitor& v) { spray_keys(v, g->p); });
+  g->mod = modulation_params(s);
+  return g;
+}
+
 namespace {
 
 // A spraying run: the scene and params read once, the job's metrics from its first trial, the
 // timing statistics over all of them.
 class SprayRun final : public ExperimentJob {
  public:
-  SprayRun(Settings& s, std::uint64_t seed)
-      : s_(s),
-        seed_(seed),
-        m_(scene_load(std::get<std::string>(*s.get("scene")))),
-        arm_(arm_make(m_.get())),
-        nozzle_(scene_id(m_.get(), mjOBJ_SITE, "nozzle")),
-        wall_(wall_from_model(m_.get())),
-        acting_(spray_resolve(s, m_.get())) {
-    s.read([&](KeyVisitor& v) { spray_keys(v, p_); });
-    mod_ = modulation_params(s);
-    input_ = operator_raster(wall_.target, p_.op, seed);
-    can_ = spray_acting_check(wall_, input_, p_.task.delay, *p_.task.avoid_radius, mod_);
+  SprayRun(Settings& s, std::uint64_t seed) : s_(s), seed_(seed), g_(spray_setup(s)) {
+    input_ = operator_raster(g_->wall.target, g_->p.op, seed);
+    can_ = spray_acting_check(g_->wall, input_, g_->p.task.delay, *g_->p.task.avoid_radius, g_->mod);
   }
 
-  const mjModel* model() const override { return m_.get(); }
-  const CommonParams& common() const override { return p_.common; }
-  double trial_cycles() const override { return p_.op.approach_cycles + static_cast<double>(input_.size()); }
-  std::unique_ptr<ExperimentTrial> trial(int) override {
-    return std::make_unique<SprayTrial>(m_.get(), arm_, nozzle_, wall_, p_, s_, input_);
-  }
+  const mjModel* model() const override { return g_->m.get(); }
+  const CommonParams& common() const override { return g_->p.common; }
+  double trial_cycles() const override { return g_->p.op.approach_cycles + static_cast<double>(input_.size()); }
+  std::unique_ptr<ExperimentTrial> trial(int) override { return std::make_unique<SprayTrial>(*g_, s_, input_); }
 
   void before(int i, ExperimentTrial&, OffscreenRenderer*) override {
     if (i > 0) return;
     // Whether the mode's mechanism can act on the planned raster at all (spray/acting_regime.hpp).
-    const auto uses = [&](const std::string& key) { return arbiter_uses(p_.common.mode, key); };
-    for (const std::string& w : acting_warnings(uses, acting_, can_, *p_.task.avoid_radius, mod_))
+    const auto uses = [&](const std::string& key) { return arbiter_uses(g_->p.common.mode, key); };
+    for (const std::string& w : acting_warnings(uses, g_->acting, can_, *g_->p.task.avoid_radius, g_->mod))
       std::fprintf(stderr, "sabench spray: warning: %s\n", w.c_str());
   }
 
@@ -247,13 +215,13 @@ class SprayRun final : public ExperimentJob {
         sprayed_uv.emplace_back(pu[k], pv[k]);
       }
     CoverageImageOptions img_opt;
-    img_opt.h_max = p_.image_h_max;
+    img_opt.h_max = g_->p.image_h_max;
     png_write(out.file("coverage.png"),
-              coverage_image(job.env.deposition().grid(), wall_.target, input_uv, sprayed_uv, img_opt));
-    if (p_.thickness_csv)
-      write_text(out.file("thickness.csv"), thickness_csv(job.env.deposition().grid(), wall_.target));
-    if (p_.common.render.enabled)
-      png_write(out.file("scene.png"), renderer->render(job.env.forward(), p_.common.render.camera));
+              coverage_image(job.env.deposition().grid(), g_->wall.target, input_uv, sprayed_uv, img_opt));
+    if (g_->p.thickness_csv)
+      write_text(out.file("thickness.csv"), thickness_csv(job.env.deposition().grid(), g_->wall.target));
+    if (g_->p.common.render.enabled)
+      png_write(out.file("scene.png"), renderer->render(job.env.forward(), g_->p.common.render.camera));
     return job.rec.csv(/*timing=*/false);
   }
 
@@ -280,7 +248,7 @@ class SprayRun final : public ExperimentJob {
   void job_metrics(const SprayTrial& job) {
     const std::vector<CycleRow>& rows = reps_[0];
     const Deposition& dep = job.env.deposition();
-    const CoverageMetrics cm = coverage_metrics(dep.grid(), wall_.target, dep.emitted(), p_.cov);
+    const CoverageMetrics cm = coverage_metrics(dep.grid(), g_->wall.target, dep.emitted(), g_->p.cov);
     const std::vector<double> angle_col = job.rec.column("angle_deg"), standoff_col = job.rec.column("standoff_m"),
                               off_col = job.rec.column("off_wall");
     std::vector<double> angle, standoff_err, track;
@@ -288,14 +256,14 @@ class SprayRun final : public ExperimentJob {
     for (std::size_t k = 0; k < job.rec.rows().size(); ++k) {
       if (!job.rec.rows()[k].tool) continue;
       angle.push_back(angle_col[k]);
-      standoff_err.push_back(std::abs(standoff_col[k] - *p_.task.standoff));
+      standoff_err.push_back(std::abs(standoff_col[k] - *g_->p.task.standoff));
       track.push_back(job.rec.rows()[k].tracking_error);
       off_wall += off_col[k] > 0;
     }
-    nlohmann::json solver = solver_summary(rows, p_.common.dt);
-    solver["backend"] = p_.common.solver.backend;
-    j_["mode"] = p_.common.mode;
-    j_["scene"] = p_.common.scene;
+    nlohmann::json solver = solver_summary(rows, g_->p.common.dt);
+    solver["backend"] = g_->p.common.solver.backend;
+    j_["mode"] = g_->p.common.mode;
+    j_["scene"] = g_->p.common.scene;
     j_["seed"] = seed_;
     j_["completed"] = !end_.unstable();
     j_["stop_reason"] = end_.unstable() ? end_.reason : "";
@@ -310,19 +278,13 @@ class SprayRun final : public ExperimentJob {
     j_["off_wall_cycles"] = off_wall;
     j_["solver"] = solver;
     j_["activity"] = activity_summary(rows);
-    arbiter_acted(p_.common.mode, j_["activity"]);
-    j_["acting"] = acting_json(acting_, can_, *p_.task.avoid_radius, mod_);
+    arbiter_acted(g_->p.common.mode, j_["activity"]);
+    j_["acting"] = acting_json(g_->acting, can_, *g_->p.task.avoid_radius, g_->mod);
   }
 
   const Settings& s_;
   std::uint64_t seed_;
-  ModelPtr m_;
-  Arm arm_;
-  int nozzle_;
-  Wall wall_;
-  ActingDefaults acting_;
-  SprayParams p_;
-  Modulation mod_;
+  std::unique_ptr<SpraySetup> g_;
   std::vector<Vec2> input_;
   ActingCheck can_;
   std::vector<std::vector<CycleRow>> reps_;

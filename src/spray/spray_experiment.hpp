@@ -10,11 +10,15 @@
 // included), metrics.json, coverage.png, scene.png, and timing.csv (every trial's spraying
 // cycles).
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "episode/episode.hpp"
 #include "episode/experiment.hpp"
+#include "robot/scene.hpp"
 #include "spray/acting_regime.hpp"
 #include "spray/coverage_metrics.hpp"
 #include "spray/raster_operator.hpp"
@@ -41,5 +45,62 @@ Schema spray_schema();
 // scene, task.avoid_radius, modulation.sigma, .cutoff and .beta_0 from the planned raster
 // (spray/acting_regime.hpp). Returns the raster's acting regime.
 ActingDefaults spray_resolve(Settings& s, const mjModel* m);
+
+// What the trials of a spraying run share: the scene and the params, resolved from the settings
+// (spray_resolve). The raster (operator_raster) is the caller's: it depends on the seed.
+struct SpraySetup {
+  ModelPtr m;
+  Arm arm;
+  int nozzle = -1;
+  Wall wall;
+  ActingDefaults acting;
+  SprayParams p;
+  Modulation mod;
+};
+std::unique_ptr<SpraySetup> spray_setup(Settings& s);
+
+// The spraying columns besides the common ones: chart coordinates of h_t, phi_t and p_t, and the
+// nozzle's standoff and angle.
+class SprayRecorder final : public Recorder {
+ public:
+  SprayRecorder(const SprayEnv& env, const SprayTask& task, const RasterOperator& op)
+      : env_(env), task_(task), op_(op) {}
+
+ protected:
+  std::vector<std::string> extra_columns() const override;
+  void extra(const Cycle& c, std::vector<double>& v) const override;
+
+ private:
+  const SprayEnv& env_;
+  const SprayTask& task_;
+  const RasterOperator& op_;
+};
+
+// One trial's plug points, composed: every trial of a spraying run is the same job (the same
+// input and seed), so that only the clocks differ between them (the paper's Fig. 7 protocol).
+// arb: an arbiter of the caller's instead of the mode's (null: the mode's; the Python
+// environment's arbiter seat).
+class SprayTrial final : public ExperimentTrial {
+ public:
+  SprayTrial(const SpraySetup& g, const Settings& s, const std::vector<Vec2>& input,
+             std::unique_ptr<Arbiter> arb = nullptr);
+
+  void run(const std::function<void(const Cycle&)>& on_cycle) override { end = episode.run({}, on_cycle); }
+  const mjData* data() const override { return env.data(); }
+  const Recorder& recorder() const override { return rec; }
+  std::vector<Marker> markers() const override;
+
+  SprayEnv env;
+  SprayTask task;
+  RasterOperator op;
+  std::unique_ptr<Arbiter> arbiter;
+  std::unique_ptr<Solver> solver;
+  SprayRecorder rec;
+  Episode episode;
+  EpisodeEnd end;
+
+ private:
+  double h_video_;
+};
 
 }  // namespace sa

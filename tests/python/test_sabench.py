@@ -18,6 +18,12 @@ SPRAY = {"operator.points": 30, "operator.rows": 2, "run.approach_cycles": 5, "r
 
 sabench.register_arbiter("py_direct", lambda x: x.g_H, meaning="direct control, in Python", assists=False)
 sabench.register_arbiter("py_half", lambda x: 0.5 * x.g_H, meaning="half of g_H, in Python")
+# As the environments' arbiter seat, which asks the task's policy (for its observation): the
+# record's policy columns (confidence) are then filled as the seat's are.
+sabench.register_arbiter("py_direct_seen", lambda x: x.g_H, meaning="direct control, asking the policy",
+                         policy=["point"], assists=False)
+sabench.register_arbiter("py_half_seen", lambda x: 0.5 * x.g_H, meaning="half of g_H, asking the policy",
+                         policy=["point"])
 
 
 @pytest.fixture(scope="module")
@@ -63,6 +69,16 @@ def test_determinism_and_seed(grasp_direct):
     assert again.metrics["cycles_digest"] == grasp_direct.metrics["cycles_digest"]
     other = sabench.run("grasp", dict(GRASP, mode="direct"), seed=2)
     assert other.metrics["cycles_digest"] != grasp_direct.metrics["cycles_digest"]
+
+
+def test_run_is_quiet_unless_progress(capfd):
+    """sabench.run prints nothing by default; progress=True prints the command line's trial lines."""
+    short = dict(GRASP, mode="direct", **{"run.time_limit": 0.2})
+    capfd.readouterr()
+    sabench.run("grasp", short)
+    assert capfd.readouterr().out == ""
+    sabench.run("grasp", short, progress=True)
+    assert capfd.readouterr().out.startswith("trial 1/1 (direct): time_limit, 0/1 placed")
 
 
 def test_nested_config_is_the_dotted_key():
@@ -143,10 +159,53 @@ def test_arbiter_seat_copilot_matches_direct(grasp_direct):
     assert np.isfinite(trace[:, i["policy_step_x"]]).all() and (trace[:, i["goal"]] >= 0).any()
 
 
+def test_spray_arbiter_seat_u_h_minus_phi_is_direct_control():
+    """u_t = h_t - phi_t from the arbiter's seat is direct control: the run's trajectory cycle for
+    cycle (the cycles_digest of direct control asking the policy, as the seat does), and the reward
+    sums to the job's useful share minus its overspray."""
+    ref = sabench.run("spray", dict(SPRAY, mode="direct"))
+    seen = sabench.run("spray", dict(SPRAY, mode="py_direct_seen"))
+    env = sabench.SprayEnv("arbiter", SPRAY)
+    i = {name: j for j, name in enumerate(env.observation_names)}
+    total, n, info, trace, terminated = run_episode(env, lambda o: o[3:6] - o[0:3], seed=1)
+    res = env.result()
+    assert terminated and info["stop_reason"] == "input_ended"
+    assert res["cycles_digest"] == seen.metrics["cycles_digest"]
+    rec = env.record()
+    assert n == len(rec) == len(ref.cycles) == env.approach_cycles + env.points
+    for col in rec.columns:  # direct control's own run: all but the policy's confidence and the clocks
+        if col != "confidence" and not col.endswith(("wall_s", "cpu_s")):
+            assert np.array_equal(rec[col].to_numpy(), ref.cycles[col].to_numpy()), col
+    assert res["coverage"] == ref.metrics["coverage"]
+    cov = ref.metrics["coverage"]
+    assert info["coverage"] == cov["coverage"] and math.isclose(info["overspray"], cov["overspray"], rel_tol=1e-9)
+    assert math.isclose(total, info["useful"] - cov["overspray"], rel_tol=1e-9, abs_tol=1e-12)
+    assert 0 < info["useful"] <= 1 and info["coverage"] > 0.3
+    # The spray is off during the approach; e_{0:t} grows by a point a spraying cycle after history.delay.
+    assert not trace[:env.approach_cycles, i["spray"]].any() and trace[env.approach_cycles:-1, i["spray"]].all()
+    assert len(env.history()) == trace[-2, i["e_count"]] and trace[-2, i["e_count"]] > 0
+    assert np.isfinite(trace[:, i["policy_step_x"]]).all() and (trace[:, i["confidence"]] > 0).any()
+    # The standoff in the observation is the record's.
+    assert np.allclose(trace[:-1, i["standoff_m"]], env.record()["standoff_m"])
+
+
+def test_spray_arbiter_seat_acts():
+    """An arbiter-seat u_t that is not direct control changes the job: half of g_H lags the raster."""
+    env = sabench.SprayEnv("arbiter", SPRAY)
+    _, _, _, _, terminated = run_episode(env, lambda o: 0.5 * (o[3:6] - o[0:3]), seed=1)
+    ref = sabench.run("spray", dict(SPRAY, mode="py_half_seen"))
+    assert terminated and env.result()["cycles_digest"] == ref.metrics["cycles_digest"]
+    assert env.result()["cycles_digest"] != sabench.run("spray", dict(SPRAY, mode="py_direct_seen")).metrics["cycles_digest"]
+
+
 def test_env_checker_conventions():
     """What gymnasium.utils.env_checker.check_env checks, without gymnasium (not in Debian bookworm)."""
-    for seat in ("operator", "arbiter"):
-        env = sabench.GraspEnv(seat, dict(GRASP, **{"run.time_limit": 0.4}))
+    envs = [lambda seat=seat: sabench.GraspEnv(seat, dict(GRASP, **{"run.time_limit": 0.4}))
+            for seat in ("operator", "arbiter")]
+    envs.append(lambda: sabench.SprayEnv("arbiter", dict(SPRAY, **{"operator.points": 10})))
+    for make in envs:
+        env = make()
+        seat = env.seat
         sig = inspect.signature(env.reset)
         assert "seed" in sig.parameters and "options" in sig.parameters
         for space in (env.observation_space, env.action_space):
@@ -172,7 +231,10 @@ def test_env_checker_conventions():
                 if terminated or truncated:
                     break
             runs.append(np.array(traj))
-        assert truncated and info["stop_reason"] == "time_limit"
+        if isinstance(env, sabench.GraspEnv):
+            assert truncated and info["stop_reason"] == "time_limit"
+        else:  # the raster's end
+            assert terminated and info["stop_reason"] == "input_ended"
         assert runs[0].shape == runs[1].shape and np.array_equal(runs[0], runs[1])
         with pytest.raises(sabench.InputError, match="ended"):
             env.step(env.action_space.sample())
@@ -194,6 +256,16 @@ def test_env_bad_input():
     env.reset(seed=1)
     with pytest.raises(sabench.InputError, match="expected 4"):
         env.step([0, 0, 0])
+    with pytest.raises(sabench.InputError, match="operator.pointz"):
+        sabench.SprayEnv("arbiter", dict(SPRAY, **{"operator.pointz": 3}))
+    with pytest.raises(sabench.InputError, match="seat 'operator': expected arbiter"):
+        sabench.SprayEnv("operator", SPRAY)
+    spray = sabench.SprayEnv("arbiter", SPRAY)
+    with pytest.raises(sabench.InputError, match="reset first"):
+        spray.step([0, 0, 0])
+    spray.reset(seed=1)
+    with pytest.raises(sabench.InputError, match="not finite"):
+        spray.step([0, float("nan"), 0])
 
 
 def test_load_committed_reference():
