@@ -64,20 +64,19 @@ def alpha_H_g(c):
     return c["h_x_m"] - c["phi_x_m"]  # g_H with alpha_H = 1 (the default)
 
 
-def test_determinism_and_seed(grasp_direct):
+def test_determinism_and_seed(grasp_direct, capfd):
     again = sabench.run("grasp", dict(GRASP, mode="direct"), seed=1)
     assert again.metrics["cycles_digest"] == grasp_direct.metrics["cycles_digest"]
+    capfd.readouterr()
     other = sabench.run("grasp", dict(GRASP, mode="direct"), seed=2)
     assert other.metrics["cycles_digest"] != grasp_direct.metrics["cycles_digest"]
+    assert capfd.readouterr().out == ""  # sabench.run is quiet by default (test_run_prints_with_progress)
 
 
-def test_run_is_quiet_unless_progress(capfd):
-    """sabench.run prints nothing by default; progress=True prints the command line's trial lines."""
-    short = dict(GRASP, mode="direct", **{"run.time_limit": 0.2})
+def test_run_prints_with_progress(capfd):
+    """progress=True prints the command line's trial lines (without, nothing: test_determinism_and_seed)."""
     capfd.readouterr()
-    sabench.run("grasp", short)
-    assert capfd.readouterr().out == ""
-    sabench.run("grasp", short, progress=True)
+    sabench.run("grasp", dict(GRASP, mode="direct", **{"run.time_limit": 0.2}), progress=True)
     assert capfd.readouterr().out.startswith("trial 1/1 (direct): time_limit, 0/1 placed")
 
 
@@ -159,12 +158,17 @@ def test_arbiter_seat_copilot_matches_direct(grasp_direct):
     assert np.isfinite(trace[:, i["policy_step_x"]]).all() and (trace[:, i["goal"]] >= 0).any()
 
 
-def test_spray_arbiter_seat_u_h_minus_phi_is_direct_control():
+@pytest.fixture(scope="module")
+def spray_direct_seen():
+    return sabench.run("spray", dict(SPRAY, mode="py_direct_seen"))
+
+
+def test_spray_arbiter_seat_u_h_minus_phi_is_direct_control(spray_direct_seen):
     """u_t = h_t - phi_t from the arbiter's seat is direct control: the run's trajectory cycle for
     cycle (the cycles_digest of direct control asking the policy, as the seat does), and the reward
     sums to the job's useful share minus its overspray."""
     ref = sabench.run("spray", dict(SPRAY, mode="direct"))
-    seen = sabench.run("spray", dict(SPRAY, mode="py_direct_seen"))
+    seen = spray_direct_seen
     env = sabench.SprayEnv("arbiter", SPRAY)
     i = {name: j for j, name in enumerate(env.observation_names)}
     total, n, info, trace, terminated = run_episode(env, lambda o: o[3:6] - o[0:3], seed=1)
@@ -189,13 +193,13 @@ def test_spray_arbiter_seat_u_h_minus_phi_is_direct_control():
     assert np.allclose(trace[:-1, i["standoff_m"]], env.record()["standoff_m"])
 
 
-def test_spray_arbiter_seat_acts():
+def test_spray_arbiter_seat_acts(spray_direct_seen):
     """An arbiter-seat u_t that is not direct control changes the job: half of g_H lags the raster."""
     env = sabench.SprayEnv("arbiter", SPRAY)
     _, _, _, _, terminated = run_episode(env, lambda o: 0.5 * (o[3:6] - o[0:3]), seed=1)
     ref = sabench.run("spray", dict(SPRAY, mode="py_half_seen"))
     assert terminated and env.result()["cycles_digest"] == ref.metrics["cycles_digest"]
-    assert env.result()["cycles_digest"] != sabench.run("spray", dict(SPRAY, mode="py_direct_seen")).metrics["cycles_digest"]
+    assert env.result()["cycles_digest"] != spray_direct_seen.metrics["cycles_digest"]
 
 
 def test_env_checker_conventions():
