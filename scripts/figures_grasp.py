@@ -8,11 +8,8 @@ import os
 import numpy as np
 
 from figure_style import plt, save, series
-from report_common import NOT_TESTABLE, fmt, num, sweep_section, welch_t
+from report_common import NOT_TESTABLE, fmt, method, methods, num, sweep_section, welch_t
 
-# The methods, blending's arbitration variants beside each other (bench/grasp_profiles.toml).
-MODES = ("direct", "modulation", "constraint", "blending (margin)", "blending (timid)", "blending (aggressive)",
-         "hindsight")
 PROFILES = ("expert", "novice", "noisy", "laggy")
 CLASSES = ("obstacles", "bin", "objects", "table")
 PAPER_RATIO = 1.8  # direct / modulation completion time, Fig. 4 (bench/paper.toml)
@@ -21,12 +18,6 @@ PAPER_RATIO = 1.8  # direct / modulation completion time, Fig. 4 (bench/paper.to
 # clearance cost at or past a bound (the task's, on by default in modulation); direct control has
 # none (activity.has_mechanism 0).
 ACTS = ("activity.acted_cycles_fraction.mean", "activity.clearance_acting_cycles_fraction.mean")
-
-
-def method(r):
-    """The run's method: its mode, and for blending the arbitration variant (default margin)."""
-    m = r["mode"]
-    return f"blending ({r.get('blending.arbitration') or 'margin'})" if m == "blending" else m
 
 
 def welch(a, b):
@@ -66,6 +57,10 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
     if not rs:
         return
     by = {(method(r), r["operator.profile"]): r for r in rs}
+    # The methods in the sweep's order (blending's arbitration variants beside each other in
+    # bench/grasp_profiles.toml), each with its mode: the paper's claims are the modes'.
+    modes = methods(rs)
+    mode_of = {method(r): r["mode"] for r in rs}
     rep.add("The clearing task (3 objects a trial) in every mode with every simulated operator "
             "(docs/grasping.md \"Operator profiles\"). Completion time in s of simulated time (a trial that does not "
             "finish counts with the time limit), mean ± std over the run's trials; Welch t of direct minus "
@@ -83,7 +78,7 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for p in PROFILES:
         d = by.get(("direct", p))
-        for m in MODES:
+        for m in modes:
             r = by.get((m, p))
             if r is None:
                 continue
@@ -95,10 +90,10 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
                 ratio = num(d, "completion_time_s.mean") / num(r, "completion_time_s.mean")
                 t = welch(d, r)
                 text = verdict(t, ratio, acted)
-                if m == "modulation" and (acted or 0) > 0 and not math.isnan(t):
+                if mode_of[m] == "modulation" and (acted or 0) > 0 and not math.isnan(t):
                     rep.verdicts.append((f"Input modulation completes the task faster than direct control "
                                          f"with the {p} operator{where} (Welch t > 2)", t > 2))
-            size = f" ({fmt(num(r, 'activity.gA_norm_mean_when_nonzero_mm.mean'))} mm)" if m == "hindsight" else ""
+            size = f" ({fmt(num(r, 'activity.gA_norm_mean_when_nonzero_mm.mean'))} mm)" if mode_of[m] == "hindsight" else ""
             coll = " / ".join(fmt(num(r, f"collisions_{c}.mean"), digits=3) for c in CLASSES)
             rep.add(f"| {p} | {m} | {fmt(num(r, 'completion_time_s.mean'), num(r, 'completion_time_s.std'))} | "
                     f"{int(num(r, 'completed'))}/{n} | {fmt(ratio)} | {fmt(t)} | {coll} | "
@@ -126,7 +121,8 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
         if short:
             rep.add(f"{m} falls short of the baselines' acceptance with: " + "; ".join(short) + ".", "")
     # Which mechanism would have to act for the paper's speed-up, from what was measured.
-    mod = [(p, by[("modulation", p)], by[("direct", p)]) for p in PROFILES if ("modulation", p) in by and ("direct", p) in by]
+    paper = next((m for m in modes if mode_of[m] == "modulation"), None)  # the first modulation run: the paper's
+    mod = [(p, by[(paper, p)], by[("direct", p)]) for p in PROFILES if (paper, p) in by and ("direct", p) in by]
     if mod and not any(welch(d, r) > 2 for _, r, d in mod):
         ma = max(num(r, "assistance.margin_m") for _, r, _ in mod)
         rc = max(num(r, "assistance.capture_m") for _, r, _ in mod)
@@ -145,8 +141,8 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
 
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
     x = np.arange(len(PROFILES))
-    w = 0.8 / len(MODES)
-    for i, m in enumerate(MODES):
+    w = 0.8 / len(modes)
+    for i, m in enumerate(modes):
         s = series(i)
         pick = [by.get((m, p)) for p in PROFILES]
         val = lambda key: [num(r, key) if r else math.nan for r in pick]  # noqa: E731
@@ -166,7 +162,7 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
     axes[1].set_yscale("symlog", linthresh=1)  # 0-2 for the clearance modes, up to 100 elsewhere
     axes[2].axhline(0, color="black", linewidth=0.8)
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=len(MODES), fontsize=9)  # seven methods: below the axes
+    fig.legend(handles, labels, loc="lower center", ncol=len(modes), fontsize=9)  # seven methods: below the axes
     fig.suptitle(f"Fig. 4 across operators{where}: mean ± std over the trials of each mode and profile", x=0.3)
     fig.tight_layout(rect=(0, 0.07, 1, 0.93))
     save(fig, os.path.join(figdir, png))

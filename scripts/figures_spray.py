@@ -23,6 +23,7 @@ import numpy as np
 
 from figure_style import log_axis, plt, save, series, US
 from report_common import NOT_TESTABLE, fmt, mean_std, num, rows, sweep_section
+from report_common import method as run_method
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PAPER = tomllib.load(open(os.path.join(HERE, "..", "bench", "paper.toml"), "rb"))
@@ -158,13 +159,8 @@ def config(sweep_dir, r, dotted, default=None):
 
 
 def method(sweep_dir, r):
-    """The run's method: direct, constraint, modulation (constant/kernel beta), blending (variant)."""
-    m = r["mode"]
-    if m == "modulation":
-        return f"modulation ({config(sweep_dir, r, 'modulation.beta', 'constant')} beta)"
-    if m == "blending":
-        return f"blending ({config(sweep_dir, r, 'blending.arbitration', 'timid')})"
-    return m
+    """The run's method as the binary recorded it (report_common.method): e.g. "modulation (kernel beta)"."""
+    return run_method(r)
 
 
 def backend(sweep_dir, r):

@@ -25,6 +25,22 @@ def rows(sweep_dir):
     return runs
 
 
+def method(r):
+    """The run's method as the binary recorded it (metrics.json "method", a column of runs.csv): its
+    mode and the resolved values of the keys its arbiter declares as its variant (`sabench config
+    --modes`), e.g. "blending (margin)". Results older than that column are refused: rerun the sweep."""
+    try:
+        return r["method"]
+    except KeyError:
+        raise SystemExit(f"run {r.get('run', '?')}: runs.csv has no method column (results of a sabench older than "
+                         "the recorded method); rerun the sweep") from None
+
+
+def methods(rs):
+    """The methods of runs rs in the order the sweep first ran them (its file's order)."""
+    return list(dict.fromkeys(method(r) for r in rs))
+
+
 def sweep_section(rep, name, heading):
     """Starts a report section on the sweep results ROOT/name: (its directory, its rows), the rows
     None (and the section saying so) when there are none."""

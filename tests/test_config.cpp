@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "arbiter/arbiter.hpp"
 #include "harness/experiments.hpp"
 #include "util/config.hpp"
 #include "util/error.hpp"
@@ -255,6 +256,25 @@ TEST(Config, ExperimentSchemasAreComplete) {
     EXPECT_EQ(experiment_settings(e, Config::load(path)).effective(), experiment_settings(e, Config()).effective())
         << e;
   }
+}
+
+// A run's method (metrics.json "method"): the mode and its arbiter's declared variant keys'
+// resolved values, the experiment's defaults included; a mode without a variant is its name.
+TEST(Config, TheMethodIsTheModeAndItsVariantsResolvedValues) {
+  const auto method = [](const std::string& e, const std::vector<std::string>& sets) {
+    Config c;
+    for (const std::string& a : sets) c.set(a);
+    return arbiter_method(experiment_settings(e, c));
+  };
+  EXPECT_EQ(method("spray", {"mode=\"direct\""}), "direct");
+  EXPECT_EQ(method("spray", {"mode=\"constraint\""}), "constraint");
+  EXPECT_EQ(method("spray", {"mode=\"modulation\""}), "modulation (constant beta)");
+  EXPECT_EQ(method("grasp", {"mode=\"modulation\""}), "modulation (kernel beta)");  // grasping's default beta
+  EXPECT_EQ(method("spray", {"mode=\"modulation\"", "modulation.beta=\"kernel\""}), "modulation (kernel beta)");
+  EXPECT_EQ(method("grasp", {"mode=\"blending\""}), "blending (margin)");
+  EXPECT_EQ(method("spray", {"mode=\"blending\"", "blending.arbitration=\"timid\""}), "blending (timid)");
+  // A key the mode does not declare (g_A's evaluation: the same result) names no variant.
+  EXPECT_EQ(method("spray", {"mode=\"modulation\"", "modulation.eval=\"direct\""}), "modulation (constant beta)");
 }
 
 // Regressions found by tests/fuzz/fuzz_config (their inputs are in tests/fuzz/corpus/config/crash-*).

@@ -36,6 +36,23 @@ void arbiter_acted(const std::string& mode, nlohmann::json& activity) {
   activity["acted_cycles_fraction"] = has ? activity.at(d->acts).get<double>() : 0.0;
 }
 
+std::string arbiter_method(const Settings& s) {
+  const Value* mode = s.get("mode");
+  if (!mode) return "";
+  const std::string name = std::get<std::string>(*mode);
+  const ArbiterDef* d = Registry<ArbiterDef>::find(name);
+  std::string values;
+  for (const ArbiterVariant& k : d ? d->variant : std::vector<ArbiterVariant>{}) {
+    const Value* v = s.get(k.key);
+    if (!v) continue;
+    const nlohmann::json j = value_json(*v);
+    std::string text = j.is_string() ? j.get<std::string>() : j.dump();
+    if (*k.word) text += std::string(" ") + k.word;
+    values += (values.empty() ? "" : ", ") + text;
+  }
+  return values.empty() ? name : name + " (" + values + ")";
+}
+
 void arbiter_defaults_resolve(Settings& s) {
   const Value* mode = s.get("mode");
   const ArbiterDef* d = mode ? Registry<ArbiterDef>::find(std::get<std::string>(*mode)) : nullptr;

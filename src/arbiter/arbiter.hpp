@@ -108,6 +108,14 @@ struct ArbiterDefault {
   const char* why;  // the origin the effective config records
 };
 
+// A key whose resolved value names a variant of the arbiter's method (one the literature names:
+// the paper's constant beta against a distance kernel, D&S's arbitration functions), and the word
+// that follows the value in the run's method: {"modulation.beta", "beta"} -> "constant beta".
+struct ArbiterVariant {
+  const char* key;
+  const char* word = "";
+};
+
 // A registered arbiter: its name (the config's mode), a line saying what it is, its keys (declared
 // on a throwaway params struct, for the schema) and how to make it from checked settings.
 struct ArbiterDef {
@@ -123,6 +131,10 @@ struct ArbiterDef {
   // The activity_summary signal (episode/recorder.hpp) that shows its own mechanism acted, e.g.
   // "gA_nonzero_cycles_fraction"; null for an arbiter without one (direct control).
   const char* acts = nullptr;
+  // The keys naming its variant (in order), for the run's method (arbiter_method): the figures and
+  // tables tell its variants apart by it. Keys that choose how the same result is computed (g_A's
+  // evaluation, the screening of rows, the backend) name no variant.
+  std::vector<ArbiterVariant> variant = {};
 };
 
 // The modulation's params (g_H's alpha_H, g_A's kernel), for an experiment that needs them itself.
@@ -139,7 +151,8 @@ inline void no_keys(KeyVisitor& v, NoParams& p) {
 }
 template <class P, void (*Keys)(KeyVisitor&, P&), std::unique_ptr<Arbiter> (*Make)(const Modulation&, const P&)>
 ArbiterDef arbiter_def(const char* name, const char* meaning, std::vector<std::string> uses = {},
-                       std::vector<ArbiterDefault> defaults = {}, const char* acts = nullptr) {
+                       std::vector<ArbiterDefault> defaults = {}, const char* acts = nullptr,
+                       std::vector<ArbiterVariant> variant = {}) {
   const auto keys = [](KeyVisitor& v) {
     Modulation m;
     P p;
@@ -155,7 +168,7 @@ ArbiterDef arbiter_def(const char* name, const char* meaning, std::vector<std::s
     });
     return Make(m, p);
   };
-  return {name, meaning, keys, make, std::move(uses), std::move(defaults), acts};
+  return {name, meaning, keys, make, std::move(uses), std::move(defaults), acts, std::move(variant)};
 }
 
 // Called once per arbiter by a namespace-scope initialiser in its own file (util/registry.hpp:
@@ -172,6 +185,10 @@ std::unique_ptr<Arbiter> arbiter_make(const std::string& name, const KeySource& 
 // and "acted_cycles_fraction": the signal of its own mechanism (ArbiterDef::acts; 0 without one),
 // so that reports ask every mode the same question.
 void arbiter_acted(const std::string& mode, nlohmann::json& activity);
+// The run's method: its mode, and the resolved values of the mode's variant keys (defaults
+// included) where it declares any: "direct", "blending (margin)", "modulation (kernel beta)".
+// Recorded in metrics.json ("method") and the sweeps' runs.csv and summary.json.
+std::string arbiter_method(const Settings& s);
 // The defaults of the settings' mode (ArbiterDef::defaults) for the keys s's schema has, where s
 // has no value: part of an experiment's resolution of derived defaults.
 void arbiter_defaults_resolve(Settings& s);

@@ -35,7 +35,8 @@ const bool registered = arbiter_register(arbiter_def<NoParams, no_keys, make_mod
     // term"; 1e3: a 1 cm violation of a bound costs as much as 8 cm of
     // EffPos error. Off in the other modes, so that direct control stays
     // the operator alone and the constraint mode its rows.
-    {{"task.rho.clearance", 1e3, "the paper's collision-free null-space cost"}}, "gA_nonzero_cycles_fraction"));
+    {{"task.rho.clearance", 1e3, "the paper's collision-free null-space cost"}}, "gA_nonzero_cycles_fraction",
+    {{"modulation.beta", "beta"}}));
 
 }  // namespace
 

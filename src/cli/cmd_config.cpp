@@ -16,12 +16,27 @@ struct ConfigArgs {
   bool modes = false;
 };
 
+// " (variant: KEY, ...)", the keys whose values name the mode's variant in a run's method; "" if none.
+std::string variant_text(const nlohmann::json& variant) {
+  std::string keys;
+  for (const auto& k : variant) keys += (keys.empty() ? "" : ", ") + k["key"].get<std::string>();
+  return keys.empty() ? "" : " (variant: " + keys + ")";
+}
+
 // Each arbiter: its name, what it is, the activity signal of its own mechanism (metrics.json's
-// activity.acted_cycles_fraction is that signal) and the keys outside its own it reads.
+// activity.acted_cycles_fraction is that signal), the keys outside its own it reads and the keys naming its
+// variant (a run's method, metrics.json "method").
 void print_modes(const std::string& format) {
   nlohmann::json j = nlohmann::json::array();
-  for (const ArbiterDef& d : arbiter_defs())
-    j.push_back({{"mode", d.name}, {"meaning", d.meaning}, {"acts", d.acts ? d.acts : ""}, {"uses", d.uses}});
+  for (const ArbiterDef& d : arbiter_defs()) {
+    nlohmann::json variant = nlohmann::json::array();
+    for (const ArbiterVariant& k : d.variant) variant.push_back({{"key", k.key}, {"word", k.word}});
+    j.push_back({{"mode", d.name},
+                 {"meaning", d.meaning},
+                 {"acts", d.acts ? d.acts : ""},
+                 {"uses", d.uses},
+                 {"variant", variant}});
+  }
   if (format == "json") {
     std::cout << j.dump(2) << "\n";
     return;
@@ -29,7 +44,7 @@ void print_modes(const std::string& format) {
   for (const auto& m : j)
     std::cout << m["mode"].get<std::string>() << ": " << m["meaning"].get<std::string>()
               << (m["acts"].get<std::string>().empty() ? "" : " (acts: activity." + m["acts"].get<std::string>() + ")")
-              << "\n";
+              << variant_text(m["variant"]) << "\n";
 }
 
 void run_config(const ConfigArgs& a) {
@@ -59,7 +74,8 @@ void add_config_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("config", "Print every config key with its default, range, unit and meaning");
   cmd->add_option("experiment", args->experiment, "An experiment (default: every one)")
       ->check(CLI::IsMember(experiment_names()));
-  cmd->add_flag("--modes", args->modes, "List the modes (registered arbiters) instead: name, meaning, activity signal");
+  cmd->add_flag("--modes", args->modes,
+                "List the modes (registered arbiters) instead: name, meaning, activity signal, variant keys");
   cmd->add_option("--format", args->format, "toml (a config file to start from) or json")
       ->check(CLI::IsMember({"toml", "json"}))
       ->capture_default_str();

@@ -140,6 +140,7 @@ ExperimentResult experiment_run(const ExperimentDef& def, Settings& s, std::uint
   bar.finish();
   ExperimentResult r{job->finish(out, renderer.get()), job->failure()};
   r.metrics["experiment"] = def.name;
+  r.metrics["method"] = arbiter_method(s);  // the mode and its variant, as the figures label it
   r.metrics["cycles_digest"] = hash_hex(trajectories);
   record_identity(r.metrics, s);  // schema version, sabench version and revision, effective config
   r.metrics["run_time_s"] = wall_s() - t_start;

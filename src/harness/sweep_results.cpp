@@ -175,8 +175,12 @@ nlohmann::json group_stats(const Groups& groups, const std::vector<std::string>&
                   {"std", stats_std(v)},   {"min", *std::min_element(v.begin(), v.end())},
                   {"max", stats_max(v)},   {"n", v.size()}};
     }
-    jg.push_back(
-        {{"params", params}, {"runs", members.size()}, {"finished", n_ok}, {"seeds", seeds}, {"metrics", stats}});
+    nlohmann::json g = {{"params", params}, {"runs", members.size()}, {"finished", n_ok}, {"seeds", seeds}};
+    // The group's method (metrics.json "method": its mode and variant), for the tables' labels.
+    if (const auto it = members.front()->metrics.find("method"); it != members.front()->metrics.end())
+      g["method"] = it->second;
+    g["metrics"] = stats;
+    jg.push_back(std::move(g));
   }
   return jg;
 }
