@@ -32,6 +32,7 @@ if(SABENCH_FUZZ)
   add_subdirectory(fuzz)
 endif()
 add_subdirectory(plugin)
+add_subdirectory(experiment_plugin)
 
 # Command-line behaviour is tested through the real binary.
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:sabench>)
