@@ -175,21 +175,27 @@ def acted(r):
     return None if has == 0 else num(r, "activity.acted_cycles_fraction") > 0
 
 
+# How the report says what a mechanism's signal measured (the activity_summary field its arbiter
+# declares, recorded as metrics.json "acts"), with the size that goes with it: keyed by the signal, not
+# the mode, so a new arbiter with one of these signals is described without a change here.
+SIGNALS = {"constraint_active_cycles_fraction": ("rows active", "constraint_active_per_cycle_mean", "{:.1f} a cycle"),
+           "gA_nonzero_cycles_fraction": ("g_A non-zero", "gA_norm_mean_when_nonzero_mm", "{:.1f} mm"),
+           "alpha_nonzero_cycles_fraction": ("alpha > 0", "alpha_mean", "mean {:.2f}")}
+
+
 def activity_text(rs):
     """The mechanism's activity over runs rs of one method (means): what acted, how often, how much."""
     r = rs[0]
     mean = lambda k: mean_std([num(x, k) for x in rs])[0]  # noqa: E731
     defl = f"deflection {mean('activity.path_deflection_mean_mm'):.1f} mm (max {mean('activity.path_deflection_max_mm'):.0f})"
-    if r["mode"] == "constraint":
-        return (f"rows active in {100 * mean('activity.constraint_active_cycles_fraction'):.0f} % of cycles, "
-                f"{mean('activity.constraint_active_per_cycle_mean'):.1f} a cycle; {defl}")
-    if r["mode"] == "modulation":
-        return (f"g_A non-zero in {100 * mean('activity.gA_nonzero_cycles_fraction'):.0f} % of cycles, "
-                f"{mean('activity.gA_norm_mean_when_nonzero_mm'):.1f} mm; {defl}")
-    if r["mode"] == "blending":
-        return (f"alpha > 0 in {100 * mean('activity.alpha_nonzero_cycles_fraction'):.0f} % of cycles, "
-                f"mean {mean('activity.alpha_mean'):.2f}; {defl}")
-    return defl
+    signal = r.get("acts") or ""
+    if not signal:  # a mode without a mechanism of its own (direct control)
+        return defl
+    what, size, size_text = SIGNALS.get(signal, (f"{signal} > 0", None, None))
+    text = f"{what} in {100 * mean('activity.acted_cycles_fraction'):.0f} % of cycles"
+    if size:
+        text += ", " + size_text.format(mean("activity." + size))
+    return f"{text}; {defl}"
 
 
 def group(rs, key):

@@ -53,6 +53,11 @@ std::string arbiter_method(const Settings& s) {
   return values.empty() ? name : name + " (" + values + ")";
 }
 
+std::string arbiter_acts(const std::string& mode) {
+  const ArbiterDef* d = Registry<ArbiterDef>::find(mode);
+  return d && d->acts ? d->acts : "";
+}
+
 void arbiter_defaults_resolve(Settings& s) {
   const Value* mode = s.get("mode");
   const ArbiterDef* d = mode ? Registry<ArbiterDef>::find(std::get<std::string>(*mode)) : nullptr;

@@ -189,6 +189,9 @@ void arbiter_acted(const std::string& mode, nlohmann::json& activity);
 // included) where it declares any: "direct", "blending (margin)", "modulation (kernel beta)".
 // Recorded in metrics.json ("method") and the sweeps' runs.csv and summary.json.
 std::string arbiter_method(const Settings& s);
+// The name of mode's activity signal (ArbiterDef::acts), "" without one: recorded in metrics.json
+// ("acts"), so that a report says what acted without knowing the mode.
+std::string arbiter_acts(const std::string& mode);
 // The defaults of the settings' mode (ArbiterDef::defaults) for the keys s's schema has, where s
 // has no value: part of an experiment's resolution of derived defaults.
 void arbiter_defaults_resolve(Settings& s);
