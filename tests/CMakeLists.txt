@@ -104,3 +104,13 @@ if(SABENCH_PYTHON)
   endif()
   set_tests_properties(python python_docs python_bench PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
 endif()
+
+if(SABENCH_SANITIZE)
+  # Under ASan and UBSan everything runs 3-5 times slower (scripts/sanitize): the script tests get
+  # four times their time.
+  foreach(t replay bad_input battery sweep_cli docs make_figures fields)
+    get_test_property(${t} TIMEOUT old)
+    math(EXPR new "${old} * 4")
+    set_tests_properties(${t} PROPERTIES TIMEOUT ${new})
+  endforeach()
+endif()
