@@ -70,6 +70,11 @@ void operator_keys(KeyVisitor& v, OperatorParams& p) {
            {"operator.backoff_time", "s",
             "after a protective stop, the longest the operator backs away along the contact's normal"},
            kNonNegative);
+  v.number(p.stall_time,
+           {"operator.stall_time", "s",
+            "coming down to an object, how long the operator goes on without getting closer before it re-aims "
+            "(assumed)"},
+           kPositive);
   v.choice(p.told,
            {"operator.told", "",
             "whether the operator is told the robot assists: what the arbiter declares, or given (the same for every "
@@ -338,6 +343,15 @@ double OperatorModel::perceive(const OperatorView& view) {
 void OperatorModel::enter(Phase ph, double t) {
   phase_ = ph;
   phase_t0_ = t;
+  best_e_ = INFINITY;
+  best_t_ = t;
+}
+
+void OperatorModel::re_aim(const Vec3& n) {
+  // Its aim moved away from the solid it came up against (the horizontal part of n, from the solid
+  // to the robot), by the lateral error the grasp tolerates.
+  Vec3 h(n.x(), n.y(), 0);
+  if (h.norm() > 1e-6) bias_[static_cast<std::size_t>(target_)] += p_.tol_grasp * h.normalized();
 }
 
 void OperatorModel::begin_stop(const OperatorView& view) {
@@ -351,9 +365,7 @@ void OperatorModel::begin_stop(const OperatorView& view) {
   // the lateral error the grasp tolerates), instead of coming down on the same spot.
   if (resume_ == Phase::Descend && target_ >= 0) {
     resume_ = Phase::Approach;
-    Vec3 n = view.contact_n;
-    n.z() = 0;
-    if (n.norm() > 1e-6) bias_[static_cast<std::size_t>(target_)] += p_.tol_grasp * n.normalized();
+    re_aim(view.contact_n);
   }
   phase_ = Phase::Stopped;
   backoff_t0_ = -1;
@@ -401,10 +413,20 @@ OperatorModel::Motion OperatorModel::descend(const OperatorView& view, const Vec
   goal.z() = std::max(goal.z(), s_.table_z + route_.depth + p_.tol_grasp);
   Motion m{velocity_to(tcp, goal, std::max(room, p_.tol_grasp), view.clearance_n), yaw_to(view)};
   const Vec3 e = goal - tcp;
-  if (std::hypot(std::max(0.0, e.head<2>().norm() - capture()), e.z()) < grasp_tolerance(view) && yaw_aligned()) {
+  const double d = std::hypot(std::max(0.0, e.head<2>().norm() - capture()), e.z());
+  if (d < grasp_tolerance(view) && yaw_aligned()) {
     enter(Phase::Close, view.t);
     ++attempts_;
     ++attempts_total_;
+  } else if (d < best_e_ - p_.tol_fine) {
+    best_e_ = d;
+    best_t_ = view.t;
+  } else if (view.t - best_t_ > p_.stall_time) {
+    // No closer for stall_time: something holds the tool off where it aims (a solid beside a
+    // misjudged object, or the assistance keeping it clear of one). A person re-aims: back above
+    // the object, the aim moved away from the nearest solid.
+    re_aim(view.clearance_n);
+    enter(Phase::Approach, view.t);
   }
   return m;
 }

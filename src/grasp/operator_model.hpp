@@ -44,7 +44,9 @@
 //     while the robot holds and then, its decisions reaching the robot after its reaction time,
 //     backs away along the contact's normal until it is outside its margin (at most
 //     backoff_time), and goes on with what it was doing; after a collision on the way down to
-//     the object it goes back above it, its aim moved away from the contact by tol_grasp.
+//     the object it goes back above it, its aim moved away from the contact by tol_grasp; so it
+//     does too when coming down it has got no closer for stall_time (held off by a solid or by
+//     the assistance keeping the arm clear of one): it re-aims away from the nearest solid.
 //  5. Gamepad: the velocity becomes stick deflections (v / v_max per axis), signal-dependent
 //     motor noise (sigma_motor |a| + sigma_tremor), saturation at 1 and a dead zone.
 //  5b. Yaw (operator.controls = "translation_yaw", a second stick): in the approach and the
@@ -95,6 +97,7 @@ struct OperatorParams {
   double eta_margin = 0.5;        // per collision: gamma <- gamma + eta_margin (margin_gain_max - gamma)
   double margin_gain_max = 2;     // the most collisions raise the margin to, in multiples of k_margin sigma
   double backoff_time = 1.0;      // s, the longest it backs away after a protective stop
+  double stall_time = 2.0;        // s coming down without getting closer before it re-aims
   std::string told = "arbiter";   // operator.told: whether it is told the robot assists: "arbiter" (what the arbiter
                                   // declares), "assists", "none"
   double tol_grasp = 0.01;        // m, lateral error the grasp tolerates, fingers across the narrow side
@@ -222,6 +225,7 @@ class OperatorModel {
   Vec3 drop_point(const OperatorView& v);
   void trust(const OperatorView& v, double c, double sigma);
   bool fell_off(const OperatorView& view, const Vec3& obj);
+  void re_aim(const Vec3& n);
 
   OperatorParams p_;
   const GraspScene& s_;
@@ -246,7 +250,8 @@ class OperatorModel {
   // Reliance.
   double rho_ = 0, m_req_ = 0, c_perc_ = 0;
   Vec3 tcp_last_ = Vec3::Zero();
-  double speed_ = 0;  // m/s, the tool's, last cycle
+  double best_e_ = INFINITY, best_t_ = 0;  // the descent's closest to its goal so far, and when
+  double speed_ = 0;                       // m/s, the tool's, last cycle
   bool close_ = false;
   int approaches_ = 0;
   double gamma_ = 1;
