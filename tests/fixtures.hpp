@@ -174,7 +174,7 @@ inline TrialResult grasp_short_trial(const std::string& mode, std::string* csv =
   Settings s = experiment_settings("grasp", c);
   const auto g = grasp_setup(s);
   GraspTrial t(*g, s, 1);
-  const TrialResult r = t.run(1, 1);
+  TrialResult r = t.run(1, 1);
   if (csv) *csv = t.rec.csv(false);
   return r;
 }

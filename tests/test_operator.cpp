@@ -336,8 +336,9 @@ TEST(Operator, CompletesInDirectControlAndStopsAtCollisions) {
     int completed = 0, obstacles = 0;
     std::vector<nlohmann::json> ops;
     for (int i = 0; i < trials; ++i) {
-      GraspTrial t(*g, s, static_cast<std::uint64_t>(i + 1));
-      const TrialResult r = t.run(i + 1, static_cast<std::uint64_t>(i + 1));
+      const std::uint64_t seed = static_cast<std::uint64_t>(i) + 1;
+      GraspTrial t(*g, s, seed);
+      const TrialResult r = t.run(i + 1, seed);
       completed += r.completed;
       obstacles += r.tally.onsets[kObstacle];
       EXPECT_EQ(r.tally.stops <= r.tally.collisions(), true) << profile;
@@ -406,8 +407,9 @@ TEST(Operator, TheHomeYawGraspFailsOnTheRotatedScene) {
   const TrialResult r = t.run(1, 1);
   EXPECT_FALSE(r.completed);
   EXPECT_EQ(r.tally.objects_placed, 0);
-  // It never turned the gripper: the orientation goal stayed at home.
-  for (double y : t.rec.column("yaw_goal_rad")) ASSERT_NEAR(std::remainder(y - t.env.yaw_home(), 2 * M_PI), 0, 1e-9);
+  // It never turned the gripper: no yaw rate in any command it sent (the orientation goal is then
+  // home, rate-limited from the wrist's pose, which the fingers pressing on the bar twist).
+  for (const LogRow& c : t.op.commands()) ASSERT_EQ(c.wz, 0.0);
 }
 
 }  // namespace
