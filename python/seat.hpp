@@ -105,15 +105,16 @@ class Seat {
 // The Python class of a Seat type T: reset, step, close and the spaces (a binding adds its own).
 template <class T>
 pyb::class_<T> bind_seat(pyb::module_& m, const char* name) {
-  return std::move(pyb::class_<T>(m, name)
-                       .def(pyb::init<const pyb::dict&, const std::string&>(), pyb::arg("config"), pyb::arg("seat"))
-                       .def("reset", &T::reset, pyb::arg("seed"))
-                       .def("step", &T::step, pyb::arg("action"))
-                       .def("close", &T::close)
-                       .def_property_readonly("action_low", &T::act_lo)
-                       .def_property_readonly("action_high", &T::act_hi)
-                       .def_property_readonly("observation_low", &T::obs_lo)
-                       .def_property_readonly("observation_high", &T::obs_hi));
+  pyb::class_<T> c(m, name);
+  c.def(pyb::init<const pyb::dict&, const std::string&>(), pyb::arg("config"), pyb::arg("seat"))
+      .def("reset", &T::reset, pyb::arg("seed"))
+      .def("step", &T::step, pyb::arg("action"))
+      .def("close", &T::close)
+      .def_property_readonly("action_low", &T::act_lo)
+      .def_property_readonly("action_high", &T::act_hi)
+      .def_property_readonly("observation_low", &T::obs_lo)
+      .def_property_readonly("observation_high", &T::obs_hi);
+  return c;
 }
 
 }  // namespace sa::py
