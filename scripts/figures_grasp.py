@@ -50,6 +50,11 @@ def verdict(t, ratio, acted):
     return "no difference beyond the spread (|t| <= 2)"
 
 
+def completes_nine_in_ten(r):
+    """The acceptance of issues 21 and 22: at least 9 of every 10 trials of the run completed."""
+    return num(r, "completed") >= 0.9 * num(r, "completion_time_s.n")
+
+
 def operator_alone(rep, direct, where):
     """The model of a person checked on its own first (issue 21 item 2), in direct control, before any
     mode is compared: with every profile at least 9 of 10 trials complete, at most 0.5 obstacle
@@ -66,7 +71,7 @@ def operator_alone(rep, direct, where):
                 f"{fmt(num(r, 'phase_stall.ratio'))} ({r.get('phase_stall.phase') or '-'}) |")
     rep.add("")
     for what, ok in (
-            ("completes at least 9 of 10 trials", lambda r: num(r, "completed") >= 0.9 * num(r, "completion_time_s.n")),
+            ("completes at least 9 of 10 trials", completes_nine_in_ten),
             ("makes at most 0.5 obstacle contacts a trial", lambda r: num(r, "collisions_obstacles.mean") <= 0.5),
             ("never stalls (no phase of a trial over 3 times its median)", lambda r: num(r, "phase_stall.ratio") <= 3)):
         bad = [p for p, r in direct if not ok(r)]
@@ -140,7 +145,7 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
         contacts = lambda r: num(r, "collisions_obstacles.mean") + num(r, "collisions_table.mean")  # noqa: E731
         short = [f"{p}: {int(num(r, 'completed'))}/{int(num(r, 'completion_time_s.n'))} trials, obstacle + table "
                  f"contacts {fmt(contacts(r))} a trial against direct's {fmt(contacts(d))}"
-                 for p, r, d in pairs if num(r, "completed") < 0.9 * num(r, "completion_time_s.n") or contacts(r) > contacts(d)]
+                 for p, r, d in pairs if not completes_nine_in_ten(r) or contacts(r) > contacts(d)]
         rep.verdicts.append((f"{m} completes at least 9 of 10 trials with every operator{where}, with no more obstacle "
                              "and table contacts a trial than direct control", not short))
         if short:
