@@ -95,6 +95,9 @@ def write_figure_data(sweep_dir, rs):
             # from a run's own files use every row). fig7 (469 points) keeps every row.
             step = max(1, -(-len(rows) // HISTORY_ROWS)) if os.path.basename(os.path.normpath(sweep_dir)) == "history" else 1
             e["timing_by_points"] = rows[::step] if step == 1 or rows[-1] in rows[::step] else rows[::step] + [rows[-1]]
+            # The medians the tables print, over every row: kept beside the thinned rows, so that a
+            # table rebuilt from the reference is the run's number for number.
+            e["timing_medians"] = timing_medians_of(su, so)
         if int(r["seed"]) == first_seed and os.path.exists(os.path.join(run_dir, "thickness.csv")):
             e["thickness"] = thickness_map(os.path.join(run_dir, "thickness.csv"))
         out[r["run"]] = e
@@ -337,6 +340,22 @@ def timing_by_points(run_dir):
     return n, med(0), med(1), med(2)
 
 
+def timing_medians_of(su, so):
+    """{setup, setup_tail (the last 10 % of cycles), solve}: medians of the per-point setup and solve times (s)."""
+    return {"setup": float(np.median(su)), "setup_tail": float(np.median(su[int(0.9 * len(su)):])),
+            "solve": float(np.median(so))}
+
+
+def timing_medians(run_dir):
+    """A run's timing_medians_of, as figure_data.json keeps them (every row's), else from its timing rows."""
+    sweep_dir, run = os.path.dirname(os.path.dirname(run_dir)), os.path.basename(run_dir)
+    kept = figure_data(sweep_dir).get(run, {}).get("timing_medians")
+    if kept:
+        return kept
+    _, su, so, _ = timing_by_points(run_dir)
+    return timing_medians_of(su, so)
+
+
 def growth(n, y):
     """(slope of a least-squares line through (n, y), median of y over the last fifth of the range of
     points divided by the median over the first fifth, minus 1)."""
@@ -356,11 +375,26 @@ def fifths(n, y):
 BACKEND_NAMES = {"ipopt": "Ipopt", "slsqp": "SLSQP"}
 
 
+# Keys that choose how the same result is computed (no variant of a method: `sabench config --modes`),
+# and how a label says their value where a sweep sets them.
+COMPUTE_AXES = (("task.avoid_screening", {"full": "full, the paper's", "working_set": "working set"}.get),
+                ("modulation.eval", "{} g_A".format))
+
+
 def fig7_label(sweep_dir, r):
-    if r["mode"] == "constraint":
-        s = r.get("task.avoid_screening") or config(sweep_dir, r, "task.avoid_screening", "working_set")
-        return {"full": "constraint (full, the paper's)", "reachable": "constraint (reachable)"}.get(s, "constraint (working set)")
-    return f"modulation ({r.get('modulation.eval') or config(sweep_dir, r, 'modulation.eval', 'fast')} g_A)"
+    """The run's method with the values of the compute axes its sweep set for it, e.g. "constraint (full,
+    the paper's)", "modulation (constant beta, direct g_A)"."""
+    extra = [word(r[k]) or r[k] for k, word in COMPUTE_AXES if r.get(k)]
+    m = method(sweep_dir, r)
+    if not extra:
+        return m
+    return f"{m[:-1]}, {', '.join(extra)})" if m.endswith(")") else f"{m} ({', '.join(extra)})"
+
+
+def fig7_pick(sel, mode, key, value):
+    """The label in sel of the paper's run of mode with key = value (the paper's claims are about its two
+    modes), or None."""
+    return next((lab for lab, v in sel.items() if v[0]["mode"] == mode and v[0].get(key) == value), None)
 
 
 def at_points(n, y, k):
@@ -407,10 +441,9 @@ def fig7(rep, figdir):
                 "| run | iterations (mean ± std) | paper | setup growth | solve growth | over-period | failed |",
                 "|---|---|---|---|---|---|---|")
         for lab, (r, n, su, so, it) in sel.items():
-            key = "constraint" if r["mode"] == "constraint" else "modulation"
-            p_it = PAPER["fig7"]["iterations"][key]
-            rep.add(f"| {lab} | {fmt(num(r, 'timing.iterations_mean'), num(r, 'timing.iterations_std'))} | "
-                    f"{p_it['mean']} ± {p_it['std']} | {100 * growth(n, su)[1]:+.0f} % | {100 * growth(n, so)[1]:+.0f} % | "
+            p_it = PAPER["fig7"]["iterations"].get(r["mode"])  # the paper's two modes
+            paper_it = f"{p_it['mean']} ± {p_it['std']}" if p_it else "-"
+            rep.add(f"| {lab} | {fmt(num(r, 'timing.iterations_mean'), num(r, 'timing.iterations_std'))} | {paper_it} | {100 * growth(n, su)[1]:+.0f} % | {100 * growth(n, so)[1]:+.0f} % | "
                     f"{fmt(num(r, 'solver.over_period_cycles'))} | {fmt(num(r, 'solver.failures'))} |")
         rep.add("", f"Times at {'/'.join(map(str, pts))} points ({US}, thread CPU) and what each mechanism did:", "",
                 "| run | setup | solve | activity |", "|---|---|---|---|")
@@ -420,11 +453,12 @@ def fig7(rep, figdir):
         rep.add("", "Mean-variance (s^2), thread CPU / wall clock, against the paper's:", "",
                 "| run | setup | paper | solve | paper |", "|---|---|---|---|---|")
         for lab, (r, n, su, so, it) in sel.items():
-            key = "constraint" if r["mode"] == "constraint" else "modulation"
+            paper = {k: PAPER["fig7"][k].get(r["mode"]) for k in ("setup_mean_variance", "solve_mean_variance")}
+            paper = {k: "-" if v is None else fmt(v) for k, v in paper.items()}
             rep.add(f"| {lab} | {fmt(num(r, 'timing.setup_cpu_mean_variance_s2'))} / "
-                    f"{fmt(num(r, 'timing.setup_wall_mean_variance_s2'))} | {fmt(PAPER['fig7']['setup_mean_variance'][key])} | "
+                    f"{fmt(num(r, 'timing.setup_wall_mean_variance_s2'))} | {paper['setup_mean_variance']} | "
                     f"{fmt(num(r, 'timing.solve_cpu_mean_variance_s2'))} / {fmt(num(r, 'timing.solve_wall_mean_variance_s2'))} | "
-                    f"{fmt(PAPER['fig7']['solve_mean_variance'][key])} |")
+                    f"{paper['solve_mean_variance']} |")
         rep.add("", "Robust spread over the cycles of the first repetition (`solver_summary`), both clocks:", "",
                 f"| run | setup CPU median / MAD / p99 ({US}) | setup wall median / MAD / p99 ({US}) | "
                 f"solve CPU median / MAD / p99 ({US}) | solve wall median / MAD / p99 ({US}) |", "|---|---|---|---|---|")
@@ -465,10 +499,10 @@ def fig7(rep, figdir):
 
 
 def fig7_claims(rep, sel, b):
-    mod_direct = sel.get("modulation (direct g_A)")
-    mod_fast = sel.get("modulation (fast g_A)")
-    mod = "modulation (direct g_A)" if mod_direct else ("modulation (fast g_A)" if mod_fast else None)
-    con = "constraint (full, the paper's)" if "constraint (full, the paper's)" in sel else None
+    lab_direct, lab_fast = (fig7_pick(sel, "modulation", "modulation.eval", e) for e in ("direct", "fast"))
+    mod_direct, mod_fast = sel.get(lab_direct), sel.get(lab_fast)
+    mod = lab_direct or lab_fast
+    con = fig7_pick(sel, "constraint", "task.avoid_screening", "full")
     tag = f" [{b}]"
     if mod_direct:
         sg = growth(mod_direct[1], mod_direct[2])
@@ -509,26 +543,21 @@ def fig7_claims(rep, sel, b):
     rep.claim("Mean-variance: the constraint mode's solve time varies more than modulation's" + tag,
               (vo_c > vo_m) if bound else NOT_TESTABLE,
               f"ours {fmt(vo_c)} vs {fmt(vo_m)} s^2 thread CPU (paper 3.57e-6 vs 5.84e-7)" if bound else why_not)
-    for other in ("constraint (reachable)", "constraint (working set)"):
-        if other in sel:
-            so = sel[other]
-            rep.add(f"- Beyond the paper, {other}: solve grows {100 * growth(so[1], so[3])[1]:+.0f} % over the points "
-                    f"(full: {100 * cs[1]:+.0f} %), median {fmt(1e6 * np.median(so[3]), digits=4)} {US} (full: {fmt(1e6 * c_so, digits=4)} {US}), "
-                    f"iterations {num(so[0], 'timing.iterations_mean'):.2f} (full {ic:.2f}), same solution "
-                    f"(overlap {num(so[0], OVERLAP):.4f} vs {num(rc, OVERLAP):.4f}).")
+    # The paper's constraint method computed another way (its screening): the same solution, other costs.
+    for other in [lab for lab, v in sel.items() if lab != con and method(None, v[0]) == method(None, rc)]:
+        so = sel[other]
+        rep.add(f"- Beyond the paper, {other}: solve grows {100 * growth(so[1], so[3])[1]:+.0f} % over the points "
+                f"(full: {100 * cs[1]:+.0f} %), median {fmt(1e6 * np.median(so[3]), digits=4)} {US} (full: {fmt(1e6 * c_so, digits=4)} {US}), "
+                f"iterations {num(so[0], 'timing.iterations_mean'):.2f} (full {ic:.2f}), same solution "
+                f"(overlap {num(so[0], OVERLAP):.4f} vs {num(rc, OVERLAP):.4f}).")
 
 
 # ---------------------------------------------------------------- trade-off fronts
-def strength(sweep_dir, r):
-    """The swept strength of a run's method (0 for direct control, the start of every front)."""
-    m = r["mode"]
-    if m == "constraint":
-        return float(config(sweep_dir, r, "task.avoid_radius", 0))
-    if m == "modulation":
-        return abs(float(config(sweep_dir, r, "modulation.beta_0", 0)))
-    if m == "blending":
-        return float(config(sweep_dir, r, "blending.alpha_max", 0) or 0)
-    return 0.0
+def strength(r):
+    """The swept strength of a run's method, as the binary records it (metrics "strength": the magnitude
+    of its arbiter's strength key, 0 for direct control, the start of every front)."""
+    v = r.get("strength")
+    return float(v) if v not in (None, "") else 0.0
 
 
 def family(sweep_dir, r):
@@ -545,7 +574,7 @@ def fronts(sweep_dir, rs):
     for (scene, b), v in group(rs, lambda r: (r["scene"], backend(sweep_dir, r))).items():
         direct = [r for r in v if r["mode"] == "direct"]
         fam = group([r for r in v if r["mode"] != "direct"], lambda r: family(sweep_dir, r))
-        out[(scene, b)] = {f: direct + sorted(x, key=lambda r: strength(sweep_dir, r)) for f, x in fam.items()}
+        out[(scene, b)] = {f: direct + sorted(x, key=lambda r: strength(r)) for f, x in fam.items()}
     return out
 
 
@@ -629,7 +658,7 @@ def tradeoff(rep, figdir):
             for i, r in enumerate(runs_b[backends[0]]):
                 other = [runs_b[b][i] if i < len(runs_b[b]) else None for b in backends]
                 flag = "-" if acted(r) is None else ("yes" if acted(r) else "**no**")
-                rep.add(f"| {scene} | {f} | {fmt(strength(d, r))} | {flag} | {num(r, COVERAGE):.3f} | {num(r, OVERLAP):.3f} | "
+                rep.add(f"| {scene} | {f} | {fmt(strength(r))} | {flag} | {num(r, COVERAGE):.3f} | {num(r, OVERLAP):.3f} | "
                         f"{num(r, OVERSPRAY):.3f} | {num(r, 'activity.path_deflection_mean_mm'):.1f} | "
                         + " / ".join(fmt(num(o, 'solver.failures')) if o else "-" for o in other) + " | "
                         + " / ".join(f"{fmt(1e6 * num(o, 'solver.solve_cpu_s.median'), digits=4)}" if o else "-" for o in other) + " |")
@@ -732,11 +761,10 @@ def beyond(rep):
                 "|---|---|---|---|---|---|---|---|---|---|")
         key = lambda r: (int(num(r, "cycles")), r["mode"], config(d, r, "modulation.eval", ""), backend(d, r))  # noqa: E731
         for r in sorted(rs, key=key):
-            n, su, so, _ = timing_by_points(os.path.join(d, "runs", r["run"]))
-            tail = su[int(0.9 * len(su)):]
-            lab = "constraint" if r["mode"] == "constraint" else f"modulation ({config(d, r, 'modulation.eval', 'fast')} g_A)"
+            med = timing_medians(os.path.join(d, "runs", r["run"]))
+            lab = fig7_label(d, r)
             rows_mean = num(r, "activity.constraint_rows_mean")
-            rep.add(f"| {int(num(r, 'cycles'))} | {lab} | {backend(d, r)} | {fmt(1e6 * np.median(su))} | {fmt(1e6 * np.median(tail))} | "
-                    f"{fmt(1e6 * np.median(so), digits=4)} | {f'{rows_mean:.1f}' if r['mode'] == 'constraint' else '-'} | "
+            rep.add(f"| {int(num(r, 'cycles'))} | {lab} | {backend(d, r)} | {fmt(1e6 * med['setup'])} | {fmt(1e6 * med['setup_tail'])} | "
+                    f"{fmt(1e6 * med['solve'], digits=4)} | {f'{rows_mean:.1f}' if rows_mean > 0 else '-'} | "
                     f"{activity_text([r])} | {fmt(num(r, 'solver.failures'))} | {num(r, 'wall_s'):.0f} |")
         rep.add("")

@@ -277,6 +277,22 @@ TEST(Config, TheMethodIsTheModeAndItsVariantsResolvedValues) {
   EXPECT_EQ(method("spray", {"mode=\"modulation\"", "modulation.eval=\"direct\""}), "modulation (constant beta)");
 }
 
+// The strength a trade-off front is ordered by: the magnitude of the arbiter's strength key as
+// resolved, 0 for a mode without one, an experiment without the key or a key left unset.
+TEST(Config, TheStrengthIsTheMagnitudeOfTheArbitersStrengthKey) {
+  const auto strength = [](const std::string& e, const std::vector<std::string>& sets) {
+    Config c;
+    for (const std::string& a : sets) c.set(a);
+    return arbiter_strength(experiment_settings(e, c));
+  };
+  EXPECT_EQ(strength("spray", {"mode=\"direct\"", "task.avoid_radius=0.05"}), 0.0);
+  EXPECT_EQ(strength("spray", {"mode=\"constraint\"", "task.avoid_radius=0.05"}), 0.05);
+  EXPECT_EQ(strength("spray", {"mode=\"modulation\"", "modulation.beta_0=-2e-4"}), 2e-4);  // its magnitude
+  EXPECT_EQ(strength("spray", {"mode=\"blending\"", "blending.alpha_max=0.3"}), 0.3);
+  EXPECT_EQ(strength("spray", {"mode=\"blending\""}), 0.0);  // alpha_max left to the variant's default
+  EXPECT_EQ(strength("grasp", {"mode=\"hindsight\""}), 0.0);
+}
+
 // Regressions found by tests/fuzz/fuzz_config (their inputs are in tests/fuzz/corpus/config/crash-*).
 TEST(Config, SetRejectsInvalidUtf8AndSeveralValues) {
   Config c;  // a bare word with an invalid byte made the effective config (metrics.json) unwritable

@@ -15,11 +15,21 @@ import figures_spray as fs  # noqa: E402
 from report_common import NOT_TESTABLE, Report  # noqa: E402
 
 
-def fig7_run(setup_us, mean_variance_s2):
+def fig7_run(setup_us, mean_variance_s2, **row):
     """(run row, points, setup, solve, iterations): setup constant at setup_us over 0..459 points."""
     n = np.arange(460)
-    r = {"timing.setup_cpu_mean_variance_s2": str(mean_variance_s2)}
+    r = {"timing.setup_cpu_mean_variance_s2": str(mean_variance_s2), **row}
     return (r, n, np.full(len(n), setup_us * 1e-6), np.full(len(n), 1e-3), np.full(len(n), 8.0))
+
+
+MOD, CON = "modulation (constant beta, direct g_A)", "constraint (full, the paper's)"
+
+
+def fig7_sel():
+    """The paper's two runs of Fig. 7, labelled as figures_spray labels them."""
+    mod = fig7_run(4.0, 1e-11, mode="modulation", method="modulation (constant beta)", **{"modulation.eval": "direct"})
+    con = fig7_run(3.0, 9e-12, mode="constraint", method="constraint", **{"task.avoid_screening": "full"})
+    return {fs.fig7_label(None, r[0]): r for r in (mod, con)}
 
 
 class SetupVarianceRule(unittest.TestCase):
@@ -44,11 +54,11 @@ class SetupVarianceRule(unittest.TestCase):
 
     def test_the_claim_says_not_testable(self):
         rep = Report("/nonexistent")
-        sel = {"modulation (direct g_A)": fig7_run(4.0, 1e-11), "constraint (full, the paper's)": fig7_run(3.0, 9e-12)}
-        sel["constraint (full, the paper's)"][0].update({"activity.constraint_active_cycles_fraction": "0.8",
+        sel = fig7_sel()
+        sel[CON][0].update({"activity.constraint_active_cycles_fraction": "0.8",
                                                         "activity.acted_cycles_fraction": "0.8", "activity.has_mechanism": "1",
                                                         "timing.iterations_mean": "9", "timing.solve_cpu_mean_variance_s2": "1e-8"})
-        sel["modulation (direct g_A)"][0].update({"timing.iterations_mean": "8", "timing.solve_cpu_mean_variance_s2": "1e-9"})
+        sel[MOD][0].update({"timing.iterations_mean": "8", "timing.solve_cpu_mean_variance_s2": "1e-9"})
         fs.fig7_claims(rep, sel, "ipopt")
         verdicts = dict(rep.verdicts)
         var = [t for t in verdicts if t.startswith("Mean-variance: modulation's setup")]
@@ -60,7 +70,7 @@ class SetupVarianceRule(unittest.TestCase):
 
     def test_a_constraint_that_never_bound_gives_no_verdict(self):
         rep = Report("/nonexistent")
-        sel = {"modulation (direct g_A)": fig7_run(4.0, 1e-11), "constraint (full, the paper's)": fig7_run(3.0, 9e-12)}
+        sel = fig7_sel()
         for r in sel.values():
             r[0].update({"activity.constraint_active_cycles_fraction": "0", "activity.acted_cycles_fraction": "0",
                          "activity.has_mechanism": "1", "timing.iterations_mean": "8",
@@ -68,6 +78,59 @@ class SetupVarianceRule(unittest.TestCase):
         fs.fig7_claims(rep, sel, "ipopt")
         verdicts = dict(rep.verdicts)
         self.assertIs(verdicts["Iterations are about the same in both modes (paper 12.73 vs 12.82) [ipopt]"], NOT_TESTABLE)
+
+
+class NoModeNamed(unittest.TestCase):
+    """A new arbiter appears in Fig. 7 and the fronts without a script naming it (issue 20)."""
+
+    def test_labels_come_from_the_recorded_method_and_compute_axes(self):
+        self.assertEqual(fs.fig7_label(None, {"mode": "hold", "method": "hold"}), "hold")
+        self.assertEqual(fs.fig7_label(None, {"mode": "hold", "method": "hold (x)", "modulation.eval": "fast"}),
+                         "hold (x, fast g_A)")
+        self.assertEqual(fs.fig7_label(None, {"mode": "c", "method": "c", "task.avoid_screening": "reachable"}),
+                         "c (reachable)")
+
+    def test_the_strength_is_the_recorded_one(self):
+        self.assertEqual(fs.strength({"mode": "hold", "strength": "0.25"}), 0.25)
+        self.assertEqual(fs.strength({"mode": "direct", "strength": ""}), 0.0)
+
+    def test_a_new_mode_beside_the_papers_two(self):
+        rep = Report("/nonexistent")
+        sel = fig7_sel()
+        sel["hold"] = fig7_run(5.0, 1e-11, mode="hold", method="hold")
+        for r in sel.values():
+            r[0].update({"activity.constraint_active_cycles_fraction": "0.8", "timing.iterations_mean": "8",
+                         "timing.solve_cpu_mean_variance_s2": "1e-9"})
+        fs.fig7_claims(rep, sel, "ipopt")
+        self.assertIn("Iterations are about the same in both modes (paper 12.73 vs 12.82) [ipopt]", dict(rep.verdicts))
+
+
+class HistoryMedians(unittest.TestCase):
+    """The History sizes table rebuilt from the reference (figure_data.json, its timing rows thinned to
+    HISTORY_ROWS) prints the medians over every row, as the run's own files give them (issue 24)."""
+
+    def test_the_kept_medians_are_every_rows(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            sweep = os.path.join(tmp, "history")
+            run = os.path.join(sweep, "runs", "0000")
+            os.makedirs(run)
+            with open(os.path.join(run, "metrics.json"), "w") as f:
+                f.write('{"config": {}}')
+            # Setup times skewed so that every other row has another median than all rows.
+            n = 3 * fs.HISTORY_ROWS
+            with open(os.path.join(run, "timing.csv"), "w") as f:
+                f.write("n_points,setup_cpu_s,solve_cpu_s,iterations\n")
+                for k in range(n):
+                    f.write(f"{k},{(k % 3) * 1e-6 + k * 1e-9},{1e-3 + (k % 2) * 1e-4},5\n")
+            full = fs.timing_medians(run)
+            fs.write_figure_data(sweep, [{"run": "0000", "seed": "1"}])
+            os.remove(os.path.join(run, "timing.csv"))
+            os.remove(os.path.join(run, "metrics.json"))
+            fs._data_cache.clear()
+            _, su, so, _ = fs.timing_by_points(run)  # the reference's thinned rows
+            self.assertLess(len(su), n)
+            self.assertNotEqual(fs.timing_medians_of(su, so), full)  # thinning alone would move them
+            self.assertEqual(fs.timing_medians(run), full)
 
 
 class MatchedOverlap(unittest.TestCase):

@@ -1,6 +1,7 @@
 #include "arbiter/arbiter.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "util/error.hpp"
 #include "util/registry.hpp"
@@ -51,6 +52,15 @@ std::string arbiter_method(const Settings& s) {
     values += (values.empty() ? "" : ", ") + text;
   }
   return values.empty() ? name : name + " (" + values + ")";
+}
+
+double arbiter_strength(const Settings& s) {
+  const Value* mode = s.get("mode");
+  const ArbiterDef* d = mode ? Registry<ArbiterDef>::find(std::get<std::string>(*mode)) : nullptr;
+  const Value* v = d && d->strength ? s.get(d->strength) : nullptr;
+  if (const double* x = v ? std::get_if<double>(v) : nullptr) return std::abs(*x);
+  if (const std::int64_t* n = v ? std::get_if<std::int64_t>(v) : nullptr) return std::abs(static_cast<double>(*n));
+  return 0.0;
 }
 
 std::string arbiter_acts(const std::string& mode) {

@@ -135,6 +135,11 @@ struct ArbiterDef {
   // tables tell its variants apart by it. Keys that choose how the same result is computed (g_A's
   // evaluation, the screening of rows, the backend) name no variant.
   std::vector<ArbiterVariant> variant = {};
+  // The key whose magnitude sets how strongly its mechanism acts (the constraint's radius, g_A's
+  // beta_0, blending's alpha_max): the strength a trade-off sweep varies, recorded in metrics.json
+  // ("strength", arbiter_strength) so that a front is ordered without knowing the mode; null for
+  // an arbiter without one.
+  const char* strength = nullptr;
 };
 
 // The modulation's params (g_H's alpha_H, g_A's kernel), for an experiment that needs them itself.
@@ -152,7 +157,7 @@ inline void no_keys(KeyVisitor& v, NoParams& p) {
 template <class P, void (*Keys)(KeyVisitor&, P&), std::unique_ptr<Arbiter> (*Make)(const Modulation&, const P&)>
 ArbiterDef arbiter_def(const char* name, const char* meaning, std::vector<std::string> uses = {},
                        std::vector<ArbiterDefault> defaults = {}, const char* acts = nullptr,
-                       std::vector<ArbiterVariant> variant = {}) {
+                       std::vector<ArbiterVariant> variant = {}, const char* strength = nullptr) {
   const auto keys = [](KeyVisitor& v) {
     Modulation m;
     P p;
@@ -168,7 +173,7 @@ ArbiterDef arbiter_def(const char* name, const char* meaning, std::vector<std::s
     });
     return Make(m, p);
   };
-  return {name, meaning, keys, make, std::move(uses), std::move(defaults), acts, std::move(variant)};
+  return {name, meaning, keys, make, std::move(uses), std::move(defaults), acts, std::move(variant), strength};
 }
 
 // Called once per arbiter by a namespace-scope initialiser in its own file (util/registry.hpp:
@@ -189,6 +194,10 @@ void arbiter_acted(const std::string& mode, nlohmann::json& activity);
 // included) where it declares any: "direct", "blending (margin)", "modulation (kernel beta)".
 // Recorded in metrics.json ("method") and the sweeps' runs.csv and summary.json.
 std::string arbiter_method(const Settings& s);
+// The magnitude of the resolved value of the settings' mode's strength key (ArbiterDef::strength),
+// 0 where the mode has none, the experiment lacks the key or it has no value (an optional key
+// left to its variant's default); direct control's 0 starts every front.
+double arbiter_strength(const Settings& s);
 // The name of mode's activity signal (ArbiterDef::acts), "" without one: recorded in metrics.json
 // ("acts"), so that a report says what acted without knowing the mode.
 std::string arbiter_acts(const std::string& mode);

@@ -93,7 +93,7 @@ const bool registered = arbiter_register(arbiter_def<BlendingParams, blending_ke
     "blending",
     "policy blending (Dragan & Srinivasa 2013): (1 - alpha) u_H + alpha u_A, commands of one kind, alpha from the "
     "confidence",
-    {}, {}, "alpha_nonzero_cycles_fraction", {{"blending.arbitration"}}));
+    {}, {}, "alpha_nonzero_cycles_fraction", {{"blending.arbitration"}}, "blending.alpha_max"));
 
 }  // namespace
 

@@ -35,7 +35,7 @@ std::unique_ptr<Arbiter> make_constrained(const Modulation& m, const NoParams&) 
 
 const bool registered = arbiter_register(arbiter_def<NoParams, no_keys, make_constrained>(
     "constraint", "inequality constraints: u_t = g_H(h_t), e_{0:t} as constraint rows (eq. 14)", {"task.avoid_radius"},
-    {}, "constraint_active_cycles_fraction"));
+    {}, "constraint_active_cycles_fraction", {}, "task.avoid_radius"));
 
 }  // namespace
 

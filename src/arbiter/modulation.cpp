@@ -36,7 +36,7 @@ const bool registered = arbiter_register(arbiter_def<NoParams, no_keys, make_mod
     // EffPos error. Off in the other modes, so that direct control stays
     // the operator alone and the constraint mode its rows.
     {{"task.rho.clearance", 1e3, "the paper's collision-free null-space cost"}}, "gA_nonzero_cycles_fraction",
-    {{"modulation.beta", "beta"}}));
+    {{"modulation.beta", "beta"}}, "modulation.beta_0"));
 
 }  // namespace
 

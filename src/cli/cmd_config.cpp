@@ -25,7 +25,7 @@ std::string variant_text(const nlohmann::json& variant) {
 
 // Each arbiter: its name, what it is, the activity signal of its own mechanism (metrics.json's
 // activity.acted_cycles_fraction is that signal), the keys outside its own it reads and the keys naming its
-// variant (a run's method, metrics.json "method").
+// variant (a run's method, metrics.json "method") and its strength key (metrics.json "strength").
 void print_modes(const std::string& format) {
   nlohmann::json j = nlohmann::json::array();
   for (const ArbiterDef& d : arbiter_defs()) {
@@ -35,7 +35,8 @@ void print_modes(const std::string& format) {
                  {"meaning", d.meaning},
                  {"acts", d.acts ? d.acts : ""},
                  {"uses", d.uses},
-                 {"variant", variant}});
+                 {"variant", variant},
+                 {"strength", d.strength ? d.strength : ""}});
   }
   if (format == "json") {
     std::cout << j.dump(2) << "\n";
@@ -44,7 +45,10 @@ void print_modes(const std::string& format) {
   for (const auto& m : j)
     std::cout << m["mode"].get<std::string>() << ": " << m["meaning"].get<std::string>()
               << (m["acts"].get<std::string>().empty() ? "" : " (acts: activity." + m["acts"].get<std::string>() + ")")
-              << variant_text(m["variant"]) << "\n";
+              << variant_text(m["variant"])
+              << (m["strength"].get<std::string>().empty() ? ""
+                                                           : " (strength: " + m["strength"].get<std::string>() + ")")
+              << "\n";
 }
 
 void run_config(const ConfigArgs& a) {

@@ -143,8 +143,9 @@ ExperimentResult experiment_run(const ExperimentDef& def, Settings& s, std::uint
   bar.finish();
   ExperimentResult r{job->finish(out, renderer.get()), job->failure()};
   r.metrics["experiment"] = def.name;
-  r.metrics["method"] = arbiter_method(s);   // the mode and its variant, as the figures label it
-  r.metrics["acts"] = arbiter_acts(p.mode);  // the name of its activity signal, for the report's words
+  r.metrics["method"] = arbiter_method(s);      // the mode and its variant, as the figures label it
+  r.metrics["acts"] = arbiter_acts(p.mode);     // the name of its activity signal, for the report's words
+  r.metrics["strength"] = arbiter_strength(s);  // how strongly its mechanism was set to act, for the fronts
   r.metrics["cycles_digest"] = hash_hex(trajectories);
   record_identity(r.metrics, s);  // schema version, sabench version and revision, effective config
   r.metrics["run_time_s"] = wall_s() - t_start;
