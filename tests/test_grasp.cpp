@@ -450,6 +450,52 @@ TEST(Joystick, ReadsKernelEventsFromTheDevice) {
   EXPECT_THROW(JoystickSource{o}, InputError);  // cppcheck-suppress unusedScopedObject
 }
 
+// The second stick turns the gripper only where the operator controls yaw (operator.controls =
+// "translation_yaw" sets yaw_axis); an axis the device lacks is refused by its key's name.
+TEST(Joystick, ReadsTheYawStickWhenTheOperatorControlsYaw) {
+  const std::string path = (std::filesystem::temp_directory_path() / "sabench_grasp_js_yaw").string();
+  std::filesystem::remove(path);
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  JoystickOptions o;
+  o.device = path;
+  o.pad.omega_max = 0.8;
+  OperatorView view;
+  GripCommand c;
+  for (const int yaw_axis : {-1, 3}) {
+    o.yaw_axis = yaw_axis;
+    JoystickSource js(o);
+    const int w = ::open(path.c_str(), O_WRONLY | O_NONBLOCK);
+    ASSERT_GE(w, 0);
+    js_event e{};
+    e.type = JS_EVENT_AXIS;
+    e.number = 3;
+    e.value = -32767;  // right stick fully left
+    ASSERT_EQ(::write(w, &e, sizeof e), static_cast<ssize_t>(sizeof e));
+    ASSERT_TRUE(js.next(view, c));
+    EXPECT_EQ(c.v.norm(), 0.0);  // the yaw stick moves nothing else
+    EXPECT_NEAR(c.wz, yaw_axis < 0 ? 0.0 : o.pad.omega_max, 1e-12) << "yaw_axis " << yaw_axis;  // left: +wz
+    ::close(w);
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(Joystick, AYawAxisTheSourceLacksIsRefusedByItsKey) {
+  const std::string path = (std::filesystem::temp_directory_path() / "sabench_grasp_js_yaw_bad").string();
+  std::filesystem::remove(path);
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  JoystickOptions o;
+  o.device = path;
+  o.yaw_axis = 300;  // beyond what a js_event can number
+  std::string what;
+  try {
+    JoystickSource js(o);
+  } catch (const InputError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("operator.joystick.yaw_axis names axis 300"), std::string::npos) << what;
+  std::filesystem::remove(path);
+}
+
 // An object on top of a pile in the bin is placed while its lower part is inside the walls.
 TEST(GraspScene, AnObjectOnAPileInTheBinIsPlaced) {
   ModelPtr m = scene_load("grasp");

@@ -231,10 +231,13 @@ JoystickSource::JoystickSource(const JoystickOptions& o) : o_(o) {
   std::string bad;
   for (int i = 0; i < 3; ++i)
     if (o.axes[i] < 0 || o.axes[i] >= max_axes)
-      bad = "grasp.joystick.axes names axis " + std::to_string(o.axes[i]) + ", it has axes 0 to " +
+      bad = "operator.joystick.axes names axis " + std::to_string(o.axes[i]) + ", it has axes 0 to " +
             std::to_string(max_axes - 1);
-  for (const auto& [key, b] :
-       {std::pair{"grasp.joystick.grip_button", o.grip_button}, std::pair{"grasp.joystick.end_button", o.end_button}})
+  if (o.yaw_axis >= max_axes)
+    bad = "operator.joystick.yaw_axis names axis " + std::to_string(o.yaw_axis) + ", it has axes 0 to " +
+          std::to_string(max_axes - 1);
+  for (const auto& [key, b] : {std::pair{"operator.joystick.grip_button", o.grip_button},
+                               std::pair{"operator.joystick.end_button", o.end_button}})
     if (b < 0 || b >= n_buttons_)
       bad = std::string(key) + " is button " + std::to_string(b) + ", it has buttons 0 to " +
             std::to_string(n_buttons_ - 1);
@@ -270,6 +273,7 @@ bool JoystickSource::next(const OperatorView&, GripCommand& c) {
   Vec3 stick;
   for (int i = 0; i < 3; ++i) stick[i] = o_.signs[i] * axis_[static_cast<std::size_t>(o_.axes[i])];
   c.v = o_.pad.velocity(stick);
+  c.wz = o_.yaw_axis >= 0 ? o_.pad.yaw_rate(o_.yaw_sign * axis_[static_cast<std::size_t>(o_.yaw_axis)]) : 0.0;
   c.grip = grip_;
   return !ended_;
 }

@@ -129,6 +129,11 @@ struct JoystickOptions {
   std::array<double, 3> signs{-1, -1, -1};  // stick up/left is negative on the kernel API
   int grip_button = 0;                      // toggles the grip (A)
   int end_button = 7;                       // ends the run (Start)
+  // The yaw stick (operator.controls = "translation_yaw", the simulated operator's second stick):
+  // its axis, -1 for none (translation only, the paper's), and its sign (stick left is negative
+  // on the kernel API; left turns the gripper counter-clockwise, +wz).
+  int yaw_axis = -1;
+  double yaw_sign = -1;
   Gamepad pad;
 };
 

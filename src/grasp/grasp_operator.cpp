@@ -29,6 +29,13 @@ void grasp_source_keys(KeyVisitor& v, GraspSourceParams& p) {
     p.joystick.axes[static_cast<std::size_t>(i)] = static_cast<int>(axes[static_cast<std::size_t>(i)]);
     p.joystick.signs[static_cast<std::size_t>(i)] = signs[static_cast<std::size_t>(i)];
   }
+  v.integer(p.joystick_yaw_axis,
+            {"operator.joystick.yaw_axis", "1",
+             "joystick axis of the yaw stick, read with operator.controls = \"translation_yaw\" (3: an XInput "
+             "gamepad's right stick x)"},
+            Range{0, 15});
+  v.number(p.joystick.yaw_sign, {"operator.joystick.yaw_sign", "1", "sign of the yaw stick (stick left is negative)"},
+           Range{-1, 1});
   v.integer(p.joystick.grip_button, {"operator.joystick.grip_button", "1", "button that toggles the grip"},
             Range{0, 255});
   v.integer(p.joystick.end_button, {"operator.joystick.end_button", "1", "button that ends the run"}, Range{0, 255});
@@ -46,6 +53,8 @@ std::unique_ptr<CommandSource> command_source_make(const GraspSourceParams& p, c
     JoystickOptions j = p.joystick;
     j.pad.v_max = op.v_max;
     j.pad.dead_zone = op.dead_zone;
+    j.pad.omega_max = op.omega_max;
+    j.yaw_axis = op.controls == "translation_yaw" ? p.joystick_yaw_axis : -1;  // the person's second stick
     return std::make_unique<JoystickSource>(j);
   }
   return std::make_unique<SimulatedOperator>(op, scene, order, dt, seed, setting);

@@ -23,6 +23,7 @@ struct GraspSourceParams {
   std::string log;                   // operator.log: command log for replay
   double gain = 1.0;                 // operator.gain: h_t = phi_t + gain v dt
   JoystickOptions joystick;          // operator.joystick.*
+  int joystick_yaw_axis = 3;         // operator.joystick.yaw_axis: joystick.yaw_axis where the operator controls yaw
 };
 void grasp_source_keys(KeyVisitor& v, GraspSourceParams& p);
 
