@@ -1,6 +1,8 @@
 # shellcheck shell=bash disable=SC2034  # sourced: the variables are the callers'
-# Helpers of the command-line tests (test_bad_input.sh, test_battery.sh), sourced after
-# `sabench=$1`. Sets here, scenes, data, tmp (removed on exit), out, failures, cases, short, spray.
+# The one preamble of the script tests (tests/*.sh, tests/plugin/, tests/experiment_plugin/),
+# sourced after `sabench=$1`: sets here (tests/), scenes, data, tmp (removed on exit), out,
+# failures, cases, short and spray; fail, ok, json, json_value and finish; and the helpers of the
+# command-line cases (error_line, has_fragments, expect).
 sabench=$(realpath "$sabench")  # the cases may run from another directory
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 scenes=$(cd "$here/../scenes" && pwd)
@@ -15,6 +17,15 @@ fail() {
   echo "FAIL: $*"
   failures=$((failures + 1))
   return 1
+}
+ok() { echo "ok: $*"; }
+
+# finish NAME: the summary line; exit status 0 when nothing failed.
+finish() {
+  if [ "$cases" -gt 0 ]; then echo "$1: $cases cases, $failures failures"
+  elif [ "$failures" -eq 0 ]; then echo "$1: all passed"
+  else echo "$1: $failures failure(s)"; fi
+  [ "$failures" -eq 0 ] || exit 1
 }
 
 # error_line STDERR: sabench's one error line, or CLI11's first line (no prefix, then a hint line).
@@ -67,9 +78,12 @@ expect() {
 
 # json FILE PYTHON-EXPR: the expression over the parsed file `m` must be true.
 json() {
-  python3 -c "import json,sys; m=json.load(open(sys.argv[1])); sys.exit(0 if ($2) else 1)" "$1" ||
+  /usr/bin/python3 -c "import json,sys; m=json.load(open(sys.argv[1])); sys.exit(0 if ($2) else 1)" "$1" ||
     fail "$1: not true: $2 ($(head -c 400 "$1" 2>/dev/null))"
 }
+
+# json_value FILE PYTHON-EXPR: prints the expression over the parsed file `d`.
+json_value() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
 
 # A short spraying job: 5 approach and 20 spraying cycles, no scene render.
 short=(--set operator.points=20 --set operator.rows=1 --set run.approach_cycles=5 --set render.enabled=false)

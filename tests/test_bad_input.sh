@@ -148,7 +148,7 @@ expect 2 "--out '$tmp/a_file' exists and is a regular file" -- "${spray[@]}" --o
 expect 2 "--out '$tmp/a_file/sub': '$tmp/a_file' is a regular file, not a directory" -- "${spray[@]}" --out "$tmp/a_file/sub"
 expect 1 "--out '/proc/nope/x': cannot create directory" -- "$sabench" sweep "$tmp/sw_ok.toml" --out /proc/nope/x
 expect 1 "--out '/proc/nope/x': cannot create directory" -- "$sabench" grasp --set render.enabled=false --set task.objects=1 --out /proc/nope/x
-expect 1 "cannot write PNG '/proc/nope.png'" -- "$sabench" render --scene spray --width 64 --height 48 --out /proc/nope.png
+expect 1 "--out '/proc/nope.png': cannot create a file beside it" -- "$sabench" render --scene spray --width 64 --height 48 --out /proc/nope.png
 # A complete result directory (an earlier sabench result) survives a run that fails, whether on
 # bad input or while writing.
 mkdir -p "$tmp/complete"
@@ -245,5 +245,4 @@ json "$tmp/unstable_spray/metrics.json" "m['completed'] is False and 'bad qacc' 
 expect 1 "a trial stopped: simulation unstable: MuJoCo warning: bad qacc" -- "${grasp[@]}" --set "scene=\"$tmp/unstable/grasp.xml\"" --out "$tmp/unstable_grasp"
 json "$tmp/unstable_grasp/metrics.json" "m['completed'] == 0 and 'bad qacc' in m['per_trial'][0]['stop_reason']"
 
-echo "$cases cases, $failures failures"
-[ "$failures" -eq 0 ] || exit 1
+finish test_bad_input

@@ -256,7 +256,7 @@ holds 2 "$R" "" "sweep.json is not what a sweep writes" "nothing was changed" --
 cp -r "$tmp/F" "$tmp/F_nocsv" && rm "$tmp/F_nocsv/tiny/runs.csv"
 holds 2 "$R" "" "the run's sweep tiny lacks runs.csv" "nothing was changed" -- "$sabench" compare "$tmp/F_nocsv" "$R" --update
 mkdir -p "$tmp/NR" && echo 'mine' >"$tmp/NR/notes.txt"
-holds 2 "$w" "" "--out '$tmp/NR' is not empty and is not a reference written by sabench" -- \
+holds 2 "$w" "" "compare --update: the reference '$tmp/NR' is not empty and is not a reference written by sabench" -- \
   "$sabench" compare "$tmp/F" "$tmp/NR" --update --report "$w/rep.md"
 [ -e "$w/rep.md" ] && fail "compare --update exit 2 wrote --report"
 # --report: inside the reference, a user's file, a directory, another extension.
@@ -365,7 +365,7 @@ cases=$((cases + 1))
 err=$("$sabench" spray --check --config "$tmp/many.toml" 2>&1 >/dev/null)
 if [ ${#err} -gt 2100 ] || ! grep -qF "more problems" <<<"$err"; then fail "10^5 unknown keys: ${#err} characters"; else echo "ok: [2] 10^5 unknown keys: a ${#err}-character error"; fi
 holds 2 "$w" "" "--set blending.confidence_low=0.9" -- "$sabench" spray --check --mode blending --set blending.arbitration=timid --set blending.confidence_low=0.9 --set blending.confidence_high=0.5
-holds 1 "$w" "" "cannot write '/proc/x.md': No such file or directory" -- "$sabench" compare "$tmp/F" "$R" --report "/proc/x.md"
+holds 1 "$w" "" "--report '/proc/x.md': cannot create a file beside it: No such file or directory" -- "$sabench" compare "$tmp/F" "$R" --report "/proc/x.md"
 # A derived default the mode does not use does not fail the run.
 holds 0 "$w" dd1 -- "${spray[@]}" --mode direct --set history.delay=1000000 --out "$w/dd1"
 holds 0 "$w" dd2 -- "$sabench" spray --set operator.points=40 --set operator.rows=1 --set run.approach_cycles=5 --set render.enabled=false --mode direct --set history.delay=100 --out "$w/dd2"
@@ -380,5 +380,59 @@ touch "$tmp/fsz/runs/.0000.json.tmp-999999"
 holds 0 "$w" "" -- "$sabench" sweep "$tiny" --out "$tmp/fsz"
 [ -z "$(find "$tmp/fsz" -name '.*tmp-*')" ] || fail "a later sweep kept a dead process's temporary file"
 
-echo "$cases cases, $failures failures"
-[ "$failures" -eq 0 ] || exit 1
+echo "--- 11. third round (issue 19): single output files written whole, FIFOs never read, messages"
+# --report with compare --update making the first reference: written (it said nothing and wrote none).
+holds 0 "$w" rep_first.md -- "$sabench" compare "$tmp/F" "$tmp/R_first" --update --report "$w/rep_first.md"
+head -n 1 "$w/rep_first.md" 2>/dev/null | grep -qxF '<!-- sabench compare report -->' && grep -q "nothing was compared" "$w/rep_first.md" ||
+  fail "compare --update of a first reference wrote no --report"
+holds 2 "$w" "" "--report '$tmp/R_new/rep.md' is inside the reference '$tmp/R_new' that --update writes" -- \
+  "$sabench" compare "$tmp/F" "$tmp/R_new" --update --report "$tmp/R_new/rep.md"
+[ -e "$tmp/R_new" ] && fail "a refused compare --update made the reference"
+holds 2 "$R" "" "compare: the run '$R' and the reference '$R' are the same directory" -- "$sabench" compare "$R" "$R"
+holds 2 "$w" "" "--report '$w/.md': expected a file name ending in .md after a name" -- "$sabench" compare "$tmp/F" "$R" --report "$w/.md"
+# Missing parent directories of a single output file are made (as render's), and go again on failure.
+holds 0 "$w" rep -- "$sabench" compare "$tmp/F" "$R" --report "$w/rep/sub/r.md"
+[ -s "$w/rep/sub/r.md" ] || fail "--report into new directories: not written"
+holds 0 "$w" vnew -- "${spray[@]}" --out "$w/vnew/o" --video "$w/vnew/videos/v.mp4"
+[ -s "$w/vnew/videos/v.mp4" ] && [ -z "$(find "$w/vnew" -name '.*partial-*')" ] || fail "--video into a new directory: $(find "$w/vnew")"
+holds 1 "$w" "" "--video '/proc/v.mp4': cannot create a file beside it" -- "${spray[@]}" --out "$w/vproc" --video /proc/v.mp4
+# SIGTERM while a video outside --out is written: its hidden file goes too.
+mkdir -p "$w/vsig"
+before=$(snap "$w")
+"$sabench" spray --set render.enabled=false --set render.width=64 --set render.height=48 --out "$w/vsig_o" \
+  --video "$w/vsig/v.mp4" >/dev/null 2>"$tmp/vsig.err" &
+pid=$!
+for _ in $(seq 600); do exists "$w/vsig/.v.mp4.partial-*/.v.mp4.partial-*" && break; sleep 0.1; done
+kill -TERM $pid
+wait $pid
+rc=$?
+cases=$((cases + 1))
+if [ $rc -ne 143 ] || ! grep -qF "the partial results were removed, --video '$w/vsig/v.mp4' is as it was" "$tmp/vsig.err"; then
+  fail "SIGTERM with --video: exit $rc, stderr: $(cat "$tmp/vsig.err")"
+elif [ "$before" != "$(snap "$w")" ]; then
+  fail "SIGTERM with --video changed $w: $(diff <(echo "$before") <(snap "$w") | head -n 5)"
+else
+  echo "ok: [143] SIGTERM with --video outside --out: no hidden video left"
+fi
+# A FIFO where sabench reads back what it wrote (or a command log) is refused, never read (a hang).
+cp -r "$R" "$tmp/R_fifo" && rm "$tmp/R_fifo/tiny/runs.csv" && mkfifo "$tmp/R_fifo/tiny/runs.csv"
+holds 2 "$w" "" "'$tmp/R_fifo/tiny/runs.csv' is a FIFO: expected a regular file" -- timeout 20 "$sabench" compare "$tmp/F" "$tmp/R_fifo"
+cp -r "$tmp/sw" "$tmp/sw_fifo" && rm "$tmp/sw_fifo/sweep.json" && mkfifo "$tmp/sw_fifo/sweep.json"
+holds 2 "$w" "" "'$tmp/sw_fifo/sweep.json' is a FIFO" -- timeout 20 "$sabench" merge "$tmp/sw_fifo" --out "$w/m"
+cp -r "$tmp/sw" "$tmp/sw_fifo2" && rm "$tmp/sw_fifo2/runs/0000.json" && mkfifo "$tmp/sw_fifo2/runs/0000.json"
+holds 2 "$tmp/sw_fifo2" "" "'$tmp/sw_fifo2/runs/0000.json' is a FIFO" -- timeout 20 "$sabench" sweep "$tiny" --out "$tmp/sw_fifo2"
+cp -r "$w/res" "$w/res_fifo" && rm "$w/res_fifo/.sabench-run" && mkfifo "$w/res_fifo/.sabench-run"
+holds 2 "$w" "" "--out '$w/res_fifo' is not empty and is not a sabench result (it holds '.sabench-run')" -- \
+  timeout 20 "${spray[@]}" --out "$w/res_fifo"
+mkdir -p "$w/rp_fifo" && mkfifo "$w/rp_fifo/reproduce.json"
+holds 2 "$w" "" "'$w/rp_fifo/reproduce.json' is a FIFO" -- timeout 20 "$sabench" reproduce --quick --out "$w/rp_fifo"
+holds 2 "$w" "" "command log '$w/fifo' is a FIFO" -- timeout 20 "$sabench" grasp --check --set operator.source=replay --set "operator.log=$w/fifo"
+# Messages: a scene that is no file named as what it is; a number that is no integer as such.
+holds 2 "$w" "" "scene '$w/d' is a directory: expected an MJCF .xml file" -- "${spray[@]}" --check --set "scene=$w/d"
+holds 2 "$w" "" "--trials: value '1e3': expected an integer from 1 to 100000" -- "${spray[@]}" --check --trials 1e3
+holds 2 "$w" "" "--jobs: value '2.5': expected an integer from 1 to 4096" -- "$sabench" sweep "$tiny" --jobs 2.5 --out "$w/x"
+# A merge that fails part-way (a symbolic link loop in an input run) leaves no new directory.
+cp -r "$tmp/sw" "$tmp/sw_loop" && ln -s .. "$tmp/sw_loop/runs/0000/loop"
+holds 1 "$w" "" "cannot copy '$tmp/sw_loop/runs/0000'" -- "$sabench" merge "$tmp/sw_loop" --out "$w/m_loop"
+
+finish test_battery

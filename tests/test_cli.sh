@@ -3,14 +3,11 @@
 # the culprit. Usage: test_cli.sh path/to/sabench
 set -u
 sabench=$1
-here=$(cd "$(dirname "$0")" && pwd)
-scenes="$here/../scenes"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
+# shellcheck source=tests/lib_cli.sh
+source "$(dirname "$0")/lib_cli.sh"
 
-# expect CODE PATTERN -- command...
-expect() {
+# expect_line CODE PATTERN -- command...: the exit code, and stderr one line holding PATTERN.
+expect_line() {
   local code=$1 pattern=$2
   shift 3
   local out rc
@@ -30,16 +27,16 @@ sed -i 's/name="flange"/name="not_flange"/' "$tmp"/lwr4_*.xml
 printf '[render]\nwidht = 10\n' >"$tmp/typo.toml"
 printf '[render]\nwidth = "wide"\n' >"$tmp/type.toml"
 
-expect 2 "scene 'no/such/scene.xml': no such file" -- "$sabench" render --scene no/such/scene.xml --out "$tmp/a.png"
-expect 2 "not a valid MJCF model" -- "$sabench" render --scene "$tmp/malformed.xml" --out "$tmp/a.png"
-expect 2 "scene '$tmp/spray.xml' has no site named 'flange'" -- "$sabench" render --scene "$tmp/spray.xml" --out "$tmp/a.png"
-expect 2 "unknown key 'render.nope'" -- "$sabench" render --scene spray --set render.nope=1 --out "$tmp/a.png"
-expect 2 "--set 'render.width': expected key=value" -- "$sabench" render --set render.width --out "$tmp/a.png"
-expect 2 "$tmp/typo.toml:2: unknown key 'render.widht'" -- "$sabench" render --config "$tmp/typo.toml" --out "$tmp/a.png"
-expect 2 "key 'render.width': expected an integer" -- "$sabench" render --config "$tmp/type.toml" --out "$tmp/a.png"
-expect 2 "no camera named 'nope'" -- "$sabench" render --scene spray --camera nope --out "$tmp/a.png"
-expect 2 "out of range" -- "$sabench" render --scene spray --width 5000 --out "$tmp/a.png"
-expect 1 "cannot create directory" -- "$sabench" render --scene spray --width 32 --height 24 --out /proc/nope/a.png
+expect_line 2 "scene 'no/such/scene.xml': no such file" -- "$sabench" render --scene no/such/scene.xml --out "$tmp/a.png"
+expect_line 2 "not a valid MJCF model" -- "$sabench" render --scene "$tmp/malformed.xml" --out "$tmp/a.png"
+expect_line 2 "scene '$tmp/spray.xml' has no site named 'flange'" -- "$sabench" render --scene "$tmp/spray.xml" --out "$tmp/a.png"
+expect_line 2 "unknown key 'render.nope'" -- "$sabench" render --scene spray --set render.nope=1 --out "$tmp/a.png"
+expect_line 2 "--set 'render.width': expected key=value" -- "$sabench" render --set render.width --out "$tmp/a.png"
+expect_line 2 "$tmp/typo.toml:2: unknown key 'render.widht'" -- "$sabench" render --config "$tmp/typo.toml" --out "$tmp/a.png"
+expect_line 2 "key 'render.width': expected an integer" -- "$sabench" render --config "$tmp/type.toml" --out "$tmp/a.png"
+expect_line 2 "no camera named 'nope'" -- "$sabench" render --scene spray --camera nope --out "$tmp/a.png"
+expect_line 2 "out of range" -- "$sabench" render --scene spray --width 5000 --out "$tmp/a.png"
+expect_line 1 "cannot create directory" -- "$sabench" render --scene spray --width 32 --height 24 --out /proc/nope/a.png
 [ -e "$tmp/a.png" ] && { echo "FAIL: a failed run left $tmp/a.png behind"; failures=$((failures + 1)); }
 
 # And the good path: a PNG of the requested size.
@@ -109,8 +106,9 @@ done
 # --- compare finds the committed reference from the data directory, whatever the working directory:
 # the committed results/ against itself (the default reference) matches.
 mkdir -p "$tmp/elsewhere"
-ref=$(cd "$here/.." && pwd)/results
-out=$(cd "$tmp/elsewhere" && "$sabench" compare "$ref" 2>&1)
+# A copy of it as the fresh run: compare refuses a directory against itself.
+cp -r "$here/../results" "$tmp/fresh"
+out=$(cd "$tmp/elsewhere" && "$sabench" compare "$tmp/fresh" 2>&1)
 rc=$?
 if [ $rc -eq 0 ] && grep -q "against the reference .*/results:" <<<"$out"; then
   echo "ok: compare outside the checkout takes the checkout's results/ as its reference"
@@ -118,4 +116,4 @@ else
   echo "FAIL: compare outside the checkout: exit $rc: $(head -3 <<<"$out")"; failures=$((failures + 1))
 fi
 
-[ "$failures" -eq 0 ] && echo "all CLI cases passed" || exit 1
+finish test_cli

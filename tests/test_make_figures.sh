@@ -6,14 +6,8 @@
 # report opens with its findings and contents. Usage: test_make_figures.sh path/to/sabench
 set -u
 sabench=$1
-here=$(cd "$(dirname "$0")" && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+# shellcheck source=tests/lib_cli.sh
+source "$(dirname "$0")/lib_cli.sh"
 cat >"$tmp/fig7.toml" <<'TOML'
 experiment = "spray"
 [base]
@@ -52,5 +46,4 @@ grep -q '^## Findings' "$tmp/ref/REPORT.md" && grep -q '^\*\*\[Fig. 7: ' "$tmp/r
   echo "ok: findings and contents" || fail "REPORT.md opens without findings or contents"
 out=$(/usr/bin/python3 "$here/../scripts/make-figures" "$tmp/ref" "$tmp/ref/elsewhere" 2>&1) &&
   fail "an OUT inside the reference was accepted" || grep -q "inside the committed reference" <<<"$out" && echo "ok: no other OUT inside the reference"
-[ "$failures" = 0 ] && echo "test_make_figures: all passed" || echo "test_make_figures: $failures failed"
-[ "$failures" = 0 ]
+finish test_make_figures

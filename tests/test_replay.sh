@@ -8,13 +8,8 @@
 # refused (exit 2, naming the file and line). Usage: test_replay.sh path/to/sabench
 set -u
 sabench=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+# shellcheck source=tests/lib_cli.sh
+source "$(dirname "$0")/lib_cli.sh"
 value() {  # value FILE KEY: metrics.json's mean over the trials of KEY, or the top-level KEY
   /usr/bin/python3 -c "import json,sys; m=json.load(open(sys.argv[1])); v=m[sys.argv[2]]; print(v['mean'] if isinstance(v, dict) else v)" "$1" "$2"
 }
@@ -53,5 +48,4 @@ rc=$?
 [ "$rc" = 2 ] && grep -qF "$tmp/broken.csv:2: '# sabench given:' is not followed by a JSON object" <<<"$out" &&
   echo "ok: a broken config line is refused" || fail "broken config line: exit $rc, $out"
 
-[ "$failures" = 0 ] && echo "test_replay: all passed" || echo "test_replay: $failures failed"
-[ "$failures" = 0 ]
+finish test_replay

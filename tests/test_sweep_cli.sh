@@ -7,13 +7,9 @@
 # Usage: test_sweep_cli.sh path/to/sabench
 set -u
 sabench=$1
-here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=tests/lib_cli.sh
+source "$(dirname "$0")/lib_cli.sh"
 compare="/usr/bin/python3 $here/sweep_compare.py"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-ok() { echo "ok: $*"; }
 
 # A sweep of 4 tiny runs: 2 modes x 2 seeds, with operator noise so the seeds differ.
 tiny() {  # tiny FILE [POINTS]
@@ -196,6 +192,4 @@ mkdir -p "$tmp/the_ref/microbench" && echo '{}' >"$tmp/the_ref/microbench/bench.
 [ $? -eq 2 ] && grep -q "committed reference" "$tmp/rp.out" || fail "a sweep into a reference: $(cat "$tmp/rp.out")"
 echo "ok: compare --update writes a reference; a run equals it; reproduce and sweep refuse to run into it"
 
-echo "$failures failure(s)"
-
-[ "$failures" -eq 0 ]
+finish test_sweep_cli

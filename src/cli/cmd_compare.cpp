@@ -4,9 +4,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "cli/common.hpp"
-#include "harness/atomic_file.hpp"
 #include "harness/compare.hpp"
 #include "util/data_dir.hpp"
 #include "util/error.hpp"
@@ -46,9 +46,26 @@ void run_compare(CompareArgs a) {
   // Every path this writes is checked before anything is compared or written (exit 2 writes nothing).
   if (!a.report.empty()) output_file_check(a.report, kReportFormat, "--report");
   if (a.update) output_dir_check(a.ref, OutputKind::Reference);
+  if (a.update && !a.report.empty() && !path_inside(a.ref, a.report).empty())
+    throw InputError("--report '" + a.report + "' is inside the reference '" + a.ref +
+                     "' that --update writes: give a path outside it; nothing was changed");
+  if (!a.update && path_real(a.fresh) == path_real(a.ref))
+    throw InputError("compare: the run '" + a.fresh + "' and the reference '" + a.ref +
+                     "' are the same directory: a run matches itself; give the reference root as the second argument");
+  // The report is written beside its path from the start, and moved into place at the end.
+  const std::unique_ptr<OutputFile> report =
+      a.report.empty() ? nullptr : std::make_unique<OutputFile>(a.report, kReportFormat, "--report");
+  const auto write_report = [&](const std::string& md) {
+    if (!report) return;
+    write_text(report->tmp(),
+               std::string(kReportFormat.magic) + "\n# " + a.fresh + " against the reference " + a.ref + "\n\n" + md);
+    report->commit();
+  };
   if (a.update && !std::filesystem::exists(a.ref)) {  // the first reference: nothing to compare with
     reference_write(a.fresh, a.ref);
     std::cout << "compare --update: " << a.ref << " is now the reference of " << a.fresh << "\n";
+    write_report("No reference existed at " + a.ref + ": nothing was compared; compare --update made " + a.fresh +
+                 " the reference.\n");
     return;
   }
   const Comparison c = reference_compare(a.fresh, a.ref, a.o);
@@ -58,9 +75,7 @@ void run_compare(CompareArgs a) {
     reference_write(a.fresh, a.ref);
     std::cout << "compare --update: " << a.ref << " is now the reference of " << a.fresh << "\n";
   }
-  if (!a.report.empty())
-    write_text_atomic(a.report, std::string(kReportFormat.magic) + "\n# " + a.fresh + " against the reference " +
-                                    a.ref + "\n\n" + md);
+  write_report(md);
   std::cout.flush();
   if (!a.update && !c.matches()) std::exit(kExitRuntime);
 }

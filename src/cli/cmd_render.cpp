@@ -63,15 +63,10 @@ void run_render(const RenderArgs& a) {
   OffscreenRenderer renderer(m.get(), width, height);
   const Image img = renderer.render(d.get(), camera);
 
-  // The missing parent directories are made now and removed again when the image cannot be
-  // written: a failed render leaves nothing.
-  const std::vector<std::string> made = output_parents_make(o.out);
-  try {
-    png_write(o.out, img);
-  } catch (...) {
-    output_parents_remove(made);
-    throw;
-  }
+  // Written beside --out and moved into place whole: a failed render leaves nothing.
+  OutputFile file(o.out, kPngFormat, "--out");
+  png_write(file.tmp(), img);
+  file.commit();
   std::cout << "wrote " << o.out << " (" << width << "x" << height << ", " << scene << ", camera " << camera << ")\n";
 }
 

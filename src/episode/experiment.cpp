@@ -88,6 +88,9 @@ EpisodeVideo::EpisodeVideo(const OutputDir& out, const std::string& path, Offscr
     file = out.file(in);
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(file).parent_path(), ec);  // o/videos/v.mp4
+  } else {
+    file_ = std::make_unique<OutputFile>(path, kMp4Format, "--video");
+    file = file_->tmp();
   }
   writer_ = std::make_unique<VideoWriter>(file, p.width, p.height, 25, path);
 }
@@ -99,6 +102,10 @@ void EpisodeVideo::frame(const mjData* d, const std::vector<Marker>& markers) {
 void EpisodeVideo::close() {
   if (writer_) writer_->close();
   writer_.reset();
+}
+
+void EpisodeVideo::commit() {
+  if (file_) file_->commit();
 }
 
 const std::vector<ExperimentDef>& experiment_defs() { return Registry<ExperimentDef>::all(); }
@@ -150,6 +157,7 @@ ExperimentResult experiment_run(const ExperimentDef& def, Settings& s, std::uint
   r.metrics["run_time_s"] = wall_s() - t_start;
   write_text(out.file("metrics.json"), r.metrics.dump(2) + "\n");
   out.commit();
+  video.commit();
   return r;
 }
 

@@ -68,10 +68,13 @@ class EpisodeVideo {
   // After a cycle's physics: a frame if one is due at the simulated time of d.
   void frame(const mjData* d, const std::vector<Marker>& markers = {});
   void close();
+  // A video outside --out moves into place only with the run's results (after out.commit()).
+  void commit();
 
  private:
   OffscreenRenderer* renderer_ = nullptr;
   std::string camera_;
+  std::unique_ptr<OutputFile> file_;  // outside --out: written beside it, as a whole
   std::unique_ptr<VideoWriter> writer_;
 };
 

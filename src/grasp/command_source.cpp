@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "util/error.hpp"
+#include "util/output_dir.hpp"
 
 namespace sa {
 
@@ -84,6 +85,9 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 CommandLog command_log_read(const std::string& path) {
+  // The key operator.log, not only --log: a FIFO or a device would block the read forever.
+  if (const std::string kind = path_kind(path, /*follow=*/true); kind != "a regular file" && kind != "nothing")
+    throw InputError("command log '" + path + "' is " + kind + ": expected a regular file (a CSV command log)");
   std::ifstream in(path);
   if (!in) throw InputError("command log '" + path + "': cannot open: " + std::strerror(errno));
   CommandLog log;

@@ -35,6 +35,10 @@ void write_text_atomic(const std::string& path, const std::string& text) {
 }
 
 std::string read_text(const std::string& path) {
+  // What sabench reads back is a file it wrote: a FIFO or a device there would block the read
+  // forever (or never end), so it is refused, named as what it is.
+  if (const std::string kind = path_kind(path, /*follow=*/true); kind != "a regular file" && kind != "nothing")
+    throw InputError("'" + path + "' is " + kind + ": expected a regular file as sabench writes it");
   std::ifstream in(path, std::ios::binary);
   if (!in) return {};
   std::ostringstream ss;

@@ -9,7 +9,8 @@ namespace sa {
 // Throws RuntimeError naming the path when it cannot be written.
 void write_text_atomic(const std::string& path, const std::string& text);
 
-// The whole file, or "" if it does not exist or cannot be read.
+// The whole file, or "" if it does not exist or cannot be read. InputError naming the path when it
+// is something else than a regular file (a FIFO would block the read forever, a device never end).
 std::string read_text(const std::string& path);
 
 }  // namespace sa

@@ -28,10 +28,15 @@ void copy_dir_atomic(const fs::path& from, const fs::path& to) {
     fs::rename(tmp, to, ec);
   }
   if (ec) {
-    fs::remove_all(tmp);
-    throw RuntimeError("cannot copy '" + from.string() + "' to '" + to.string() + "': " + ec.message());
+    const std::string why = ec.message();
+    fs::remove_all(tmp, ec);  // the error form: a failed clean-up must not hide why the copy failed
+    throw RuntimeError("cannot copy '" + from.string() + "' to '" + to.string() + "': " + why);
   }
 }
+
+// Copies the chosen runs (index -> input directory, record) into the opened directory out.
+MergeOutcome merge_into(const std::string& out, const nlohmann::json& first,
+                        const std::map<int, std::pair<std::string, nlohmann::json>>& chosen);
 
 }  // namespace
 
@@ -74,8 +79,21 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
                           (it->second.second.value("status", "") == "failed" && rec.value("status", "") != "failed");
       if (better) chosen[i] = {d, rec};
     }
+  const bool created = fs::symlink_status(out, ec).type() == fs::file_type::not_found;
   const DirLock lock = sweep_dir_open_merge(out, first);
+  try {
+    return merge_into(out, first, chosen);
+  } catch (...) {
+    if (created) fs::remove_all(out, ec);  // a merge that failed part-way leaves no new directory behind
+    throw;
+  }
+}
 
+namespace {
+
+MergeOutcome merge_into(const std::string& out, const nlohmann::json& first,
+                        const std::map<int, std::pair<std::string, nlohmann::json>>& chosen) {
+  std::error_code ec;
   MergeOutcome m;
   m.total = first.value("runs", 0);
   m.sweep_file = first.value("file", "");
@@ -103,5 +121,7 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
   sweep_results_write(out);
   return m;
 }
+
+}  // namespace
 
 }  // namespace sa

@@ -123,6 +123,10 @@ std::string VideoWriter::ffmpeg_log() const {
     at += n;
   }
   while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  // ffmpeg names the hidden file it writes: the message names the video as the user gave it.
+  for (auto at = partial_.empty() ? std::string::npos : text.find(partial_); at != std::string::npos;
+       at = text.find(partial_, at + name_.size()))
+    text.replace(at, partial_.size(), name_);
   if (text.size() > 600) text = "..." + text.substr(text.size() - 600);
   for (char& c : text)
     if (c == '\n') c = ' ';

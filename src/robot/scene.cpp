@@ -7,6 +7,7 @@
 
 #include "util/data_dir.hpp"
 #include "util/error.hpp"
+#include "util/output_dir.hpp"
 
 namespace sa {
 
@@ -48,6 +49,9 @@ std::string scene_path(const std::string& name_or_path) {
   for (const std::string& candidate : {dir + "/" + name_or_path, dir + "/" + name_or_path + ".xml"}) {
     if (fs::is_regular_file(candidate, ec)) return candidate;
   }
+  // Something that exists but is no file (a directory, a device, a FIFO) is named as what it is.
+  if (const std::string kind = path_kind(name_or_path, /*follow=*/true); kind != "nothing")
+    throw InputError("scene '" + shown + "' is " + kind + ": expected an MJCF .xml file or a scene name");
   std::string names;
   for (const auto& e : fs::directory_iterator(dir, ec))
     if (e.path().extension() == ".xml") names += (names.empty() ? "" : ", ") + e.path().stem().string();

@@ -46,9 +46,9 @@ enum SlotState : int { kFree, kClaimed, kWriting, kCommitting, kCommitted };
 
 struct Slot {
   std::atomic<int> state{kFree};
-  char tmp[kPath];  // the temporary directory (while kWriting)
-  char old[kPath];  // the old results set aside by commit ("" if none; while kCommitted)
-  char dir[kPath];  // --out as given, for the message
+  char tmp[kPath];    // the temporary directory (while kWriting)
+  char old[kPath];    // the old results set aside by commit ("" if none; while kCommitted)
+  char shown[kPath];  // "--out 'DIR'" as given, for the message
 };
 Slot g_slots[kSlots];
 static_assert(std::atomic<int>::is_always_lock_free);
@@ -112,9 +112,9 @@ void on_signal(int sig) {
       remove_tree_signal_safe(AT_FDCWD, s.tmp, 0);
       write_err("sabench: interrupted by ");
       write_err(signal_name(sig));
-      write_err(": the partial results were removed, --out '");
-      write_err(s.dir);
-      write_err("' is as it was\n");
+      write_err(": the partial results were removed, ");
+      write_err(s.shown);
+      write_err(" is as it was\n");
     } else if (st == kCommitted && s.old[0] != '\0') {
       remove_tree_signal_safe(AT_FDCWD, s.old, 0);
     }
@@ -125,17 +125,18 @@ void on_signal(int sig) {
   raise(sig);  // pending until this handler returns
 }
 
-// Takes a slot for tmp (and the message's dir); installs the handler with the first. -1: none free.
-int slot_claim(const std::string& tmp, const std::string& dir) {
+// Takes a slot for tmp (and the message's option and path); installs the handler with the first.
+// -1: none free.
+int slot_claim(const std::string& tmp, const std::string& shown) {
   if (tmp.size() >= kPath) return -1;
   for (int i = 0; i < kSlots; ++i) {
     int expected = kFree;
     if (!g_slots[i].state.compare_exchange_strong(expected, kClaimed)) continue;
     Slot& s = g_slots[i];
     std::memcpy(s.tmp, tmp.c_str(), tmp.size() + 1);
-    const std::size_t nd = std::min(dir.size(), kPath - 1);
-    std::memcpy(s.dir, dir.c_str(), nd);
-    s.dir[nd] = '\0';
+    const std::size_t nd = std::min(shown.size(), kPath - 1);
+    std::memcpy(s.shown, shown.c_str(), nd);
+    s.shown[nd] = '\0';
     s.old[0] = '\0';
     const std::lock_guard<std::mutex> lock(g_install_mutex);
     if (g_active++ == 0) {
@@ -279,7 +280,14 @@ constexpr const char* kManifestHeader =
     "# sabench result directory: the names below are what sabench wrote here; the next run into this "
     "directory replaces it as a whole";
 
+// Only a regular file is opened: a FIFO in its place would block the check forever.
+bool regular_file(const fs::path& p) {
+  std::error_code ec;
+  return fs::symlink_status(p, ec).type() == fs::file_type::regular;
+}
+
 bool manifest_names(const fs::path& dir, std::vector<std::string>& names) {
+  if (!regular_file(dir / kOutputManifest)) return false;
   std::ifstream in(dir / kOutputManifest);
   std::string line;
   if (!in || !std::getline(in, line) || line != kManifestHeader) return false;
@@ -291,6 +299,7 @@ bool manifest_names(const fs::path& dir, std::vector<std::string>& names) {
 // Before the manifest: a single run's result as sabench wrote them (its metrics.json names the
 // experiment).
 bool legacy_result(const fs::path& dir) {
+  if (!regular_file(dir / "metrics.json")) return false;
   std::ifstream in(dir / "metrics.json");
   if (!in) return false;
   const auto j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -373,10 +382,10 @@ std::string path_inside(const std::string& dir, const std::string& path) {
 
 namespace {
 
-// output_dir_exists without the reference rule (compare --update replaces a reference).
-bool dir_first_checks(const std::string& dir, bool follow_link) {
-  const std::string what = "--out '" + dir + "'";
-  if (dir.empty()) throw InputError("--out '': expected a directory path");
+// output_dir_exists without the reference rule (compare --update replaces a reference); `what`
+// names the path as the user gave it ("--out 'DIR'", "compare --update: the reference 'DIR'").
+bool dir_first_checks(const std::string& dir, bool follow_link, const std::string& what) {
+  if (dir.empty()) throw InputError(what + ": expected a directory path");
   const fs::path p = normal_path(dir);
   if (p == p.root_path()) throw InputError(what + ": the root directory cannot be an output directory");
   check_ancestors(p, what);
@@ -391,15 +400,16 @@ bool dir_first_checks(const std::string& dir, bool follow_link) {
 }  // namespace
 
 bool output_dir_exists(const std::string& dir, bool follow_link) {
-  if (!dir.empty()) output_refuse_reference(dir, "--out '" + dir + "'");
-  return dir_first_checks(dir, follow_link);
+  const std::string what = "--out '" + dir + "'";
+  if (!dir.empty()) output_refuse_reference(dir, what);
+  return dir_first_checks(dir, follow_link, what);
 }
 
 void output_dir_check(const std::string& dir, OutputKind kind) {
-  const std::string what = "--out '" + dir + "'";
   if (kind == OutputKind::Reference) {
     // The reference itself, never a directory inside another one or a directory of the user's.
-    if (!dir_first_checks(dir, /*follow_link=*/false)) {
+    const std::string what = "compare --update: the reference '" + dir + "'";
+    if (!dir_first_checks(dir, /*follow_link=*/false, what)) {
       output_refuse_reference(dir, what);
       return;
     }
@@ -414,6 +424,7 @@ void output_dir_check(const std::string& dir, OutputKind kind) {
                        ": nothing was changed");
     return;
   }
+  const std::string what = "--out '" + dir + "'";
   if (!output_dir_exists(dir, /*follow_link=*/false)) return;
   const fs::path p = normal_path(dir);
   const std::string f = foreign_entry(p);
@@ -432,8 +443,9 @@ void output_file_check(const std::string& path, const FileFormat& f, const std::
   if (st.type() != fs::file_type::not_found && st.type() != fs::file_type::regular)
     throw InputError(what + " exists and is " + kind_of(st) + ": sabench replaces only a regular file it wrote");
   if (p.extension() != f.ext)
-    throw InputError(what + ": expected a file name ending in " + std::string(f.ext) + " (sabench writes " + f.name +
-                     " there)");
+    throw InputError(what + ": expected a file name ending in " + std::string(f.ext) +
+                     (p.filename() == f.ext ? " after a name (alone it is a hidden file's whole name)" : "") +
+                     " (sabench writes " + f.name + " there)");
   if (st.type() == fs::file_type::not_found) return;
   std::ifstream in(p, std::ios::binary);
   std::string head(f.offset + f.magic.size(), '\0');
@@ -470,7 +482,8 @@ OutputDir::OutputDir(std::string dir, OutputKind kind) : dir_(std::move(dir)), k
   output_dir_remove_stale(p.parent_path().string(), p.filename().string());
   tmp_ = hidden_sibling(p, ".partial-").string();
   fs::remove_all(tmp_, ec);
-  slot_ = slot_claim(tmp_, dir_);  // before the directory exists: a signal then finds nothing to remove
+  slot_ =
+      slot_claim(tmp_, "--out '" + dir_ + "'");  // before the directory exists: a signal then finds nothing to remove
   if (!fs::create_directory(tmp_, ec) || ec) {
     slot_release(slot_);
     output_parents_remove(made_);
@@ -534,6 +547,51 @@ void OutputDir::commit() {
     if (s) s->state.store(kCommitted);
   }
   if (!old.empty()) fs::remove_all(old, ec);
+}
+
+OutputFile::OutputFile(std::string path, const FileFormat& f, std::string option)
+    : path_(std::move(path)), option_(std::move(option)), format_(f) {
+  output_file_check(path_, format_, option_);
+  const fs::path p = normal_path(path_);
+  made_ = output_parents_make(path_);
+  output_dir_remove_stale(p.parent_path().string(), p.filename().string());
+  dir_ = hidden_sibling(p, ".partial-").string();
+  tmp_ = (fs::path(dir_) / p.filename()).string();
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+  slot_ = slot_claim(dir_, option_ + " '" + path_ + "'");
+  if (!fs::create_directory(dir_, ec) || ec) {
+    slot_release(slot_);
+    output_parents_remove(made_);
+    throw RuntimeError(option_ + " '" + path_ +
+                       "': cannot create a file beside it: " + (ec ? ec.message() : "unknown error"));
+  }
+}
+
+OutputFile::~OutputFile() {
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+    output_parents_remove(made_);
+  }
+  slot_release(slot_);
+}
+
+void OutputFile::commit() {
+  try {
+    output_file_check(path_, format_, option_);
+  } catch (const InputError& e) {
+    throw RuntimeError(std::string(e.what()) + " (it changed while the run went on; nothing was replaced)");
+  }
+  std::error_code ec;
+  {
+    const SignalsBlocked blocked;  // the rename and the state change are not interrupted
+    fs::rename(tmp_, normal_path(path_), ec);
+    if (ec) throw RuntimeError(option_ + " '" + path_ + "': cannot move the file into place: " + ec.message());
+    committed_ = true;
+    if (slot_ >= 0) g_slots[slot_].state.store(kCommitted);  // nothing left to remove
+  }
+  fs::remove_all(dir_, ec);
 }
 
 void write_text(const std::string& path, const std::string& text) {

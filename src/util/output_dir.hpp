@@ -105,6 +105,29 @@ bool output_dir_exists(const std::string& dir, bool follow_link);
 // socket, directory or symbolic link is never replaced.
 void output_file_check(const std::string& path, const FileFormat& f, const std::string& option = "--out");
 
+// A single output file (render --out, --video outside --out, compare --report), written as a whole
+// as OutputDir writes a directory: output_file_check, then the missing parent directories are made
+// and the file is written as tmp() inside the hidden directory ".NAME.partial-PID" beside it, which
+// commit() moves into place. Unless committed (a failed run, an exception, SIGINT/SIGTERM/SIGHUP),
+// nothing is left: neither the hidden directory nor the parents it made; path is as it was.
+class OutputFile {
+ public:
+  OutputFile(std::string path, const FileFormat& f, std::string option);
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  const std::string& tmp() const { return tmp_; }  // the file to write
+  void commit();  // checked again (a file that appeared meanwhile is never replaced), then renamed
+
+ private:
+  std::string path_, option_, dir_, tmp_;
+  const FileFormat& format_;
+  std::vector<std::string> made_;
+  bool committed_ = false;
+  int slot_ = -1;
+};
+
 // Creates the missing parent directories of an output path; returns those it made, deepest first.
 // RuntimeError naming --out if that fails (leaving none of them).
 std::vector<std::string> output_parents_make(const std::string& path);

@@ -7,12 +7,8 @@
 # Usage: test_experiment_plugin.sh path/to/sabench_experiment_plugin
 set -u
 sabench=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-ok() { echo "ok: $*"; }
-json() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
+# shellcheck source=tests/lib_cli.sh
+source "$(dirname "$0")/../lib_cli.sh"
 
 # The listings: the subcommand, its keys (and the shared ones) in `config reach`, the JSON schema.
 "$sabench" --help | grep -q "^ *reach " && ok "sabench --help lists reach" || fail "--help: no reach: $("$sabench" --help)"
@@ -47,15 +43,15 @@ for m in direct modulation; do
 done
 if [ -s "$tmp/direct/metrics.json" ] && [ -s "$tmp/direct/cycles.csv" ]; then
   rows=$(($(wc -l <"$tmp/direct/cycles.csv") - 1))
-  exp=$(json "$tmp/direct/metrics.json" "d['experiment'], d['method'], d['cycles'], d['config']['reach']['cycles']")
+  exp=$(json_value "$tmp/direct/metrics.json" "d['experiment'], d['method'], d['cycles'], d['config']['reach']['cycles']")
   [ "$rows" -eq 12 ] && [ "$exp" = "('reach', 'direct', 12, 12)" ] && ok "a run writes metrics.json and 12 cycles" ||
     fail "run: $rows rows, $exp"
   # h_t went 12 x 2 mm; the flange follows it (a few cycles behind: the velocity bounds and MotionSmooth).
-  err=$(json "$tmp/direct/metrics.json" "d['travel_mm'] > 12 and d['error_final_mm'] < 12")
+  err=$(json_value "$tmp/direct/metrics.json" "d['travel_mm'] > 12 and d['error_final_mm'] < 12")
   [ "$err" = True ] && ok "direct control follows h_t (moved over 12 of 24 mm, under 12 mm behind)" ||
-    fail "travel, final error: $(json "$tmp/direct/metrics.json" "d['travel_mm'], d['error_final_mm']")"
-  a=$(json "$tmp/modulation/metrics.json" "d['method'], d['activity']['acted_cycles_fraction'] > 0, d['cycles_digest']")
-  b=$(json "$tmp/direct/metrics.json" "d['cycles_digest']")
+    fail "travel, final error: $(json_value "$tmp/direct/metrics.json" "d['travel_mm'], d['error_final_mm']")"
+  a=$(json_value "$tmp/modulation/metrics.json" "d['method'], d['activity']['acted_cycles_fraction'] > 0, d['cycles_digest']")
+  b=$(json_value "$tmp/direct/metrics.json" "d['cycles_digest']")
   [[ "$a" == "('modulation (constant beta)', True, '"* ]] && [[ "$a" != *"$b"* ]] &&
     ok "modulation's g_A acts on the task's e_{0:t}; its run differs from direct control's" || fail "modulation: $a vs $b"
 else
@@ -86,7 +82,7 @@ else
   fail "sweep: $(cat "$tmp/e")"
 fi
 if "$sabench" sweep "$tmp/sw.toml" --quick --out "$tmp/swq" --jobs 2 --quiet >"$tmp/e" 2>&1; then
-  c=$(json "$tmp/swq/runs/0000/metrics.json" "d['cycles']")
+  c=$(json_value "$tmp/swq/runs/0000/metrics.json" "d['cycles']")
   [ "$c" = 3 ] && ok "sweep --quick takes the [quick] table" || fail "--quick: $c cycles"
 else
   fail "sweep --quick: $(cat "$tmp/e")"
@@ -97,5 +93,4 @@ rc=$?
 [ $rc -eq 2 ] && grep -q "reach.stepp" "$tmp/e" && [ ! -e "$tmp/swbad/runs.csv" ] && ok "a sweep with a bad key exits 2 naming it" ||
   fail "bad sweep key: exit $rc: $(cat "$tmp/e")"
 
-[ "$failures" -eq 0 ] && echo "test_experiment_plugin: all passed" || echo "test_experiment_plugin: $failures failure(s)"
-[ "$failures" -eq 0 ]
+finish test_experiment_plugin

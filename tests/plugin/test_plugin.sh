@@ -6,12 +6,8 @@
 # Usage: test_plugin.sh path/to/sabench_plugin
 set -u
 sabench=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-ok() { echo "ok: $*"; }
-json() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
+# shellcheck source=tests/lib_cli.sh
+source "$(dirname "$0")/../lib_cli.sh"
 
 # The schema: its key, and the mode among the choices, in both experiments.
 for e in spray grasp; do
@@ -30,9 +26,9 @@ for m in direct hold; do
   "$sabench" grasp --mode "$m" "${grasp[@]}" --out "$tmp/grasp_$m" >/dev/null 2>"$tmp/e" || fail "grasp --mode $m: $(cat "$tmp/e")"
 done
 for e in spray grasp; do
-  mode=$(json "$tmp/${e}_hold/metrics.json" "d['mode']")
-  a=$(json "$tmp/${e}_hold/metrics.json" "d['cycles_digest']")
-  b=$(json "$tmp/${e}_direct/metrics.json" "d['cycles_digest']")
+  mode=$(json_value "$tmp/${e}_hold/metrics.json" "d['mode']")
+  a=$(json_value "$tmp/${e}_hold/metrics.json" "d['cycles_digest']")
+  b=$(json_value "$tmp/${e}_direct/metrics.json" "d['cycles_digest']")
   [ "$mode" = hold ] && [ -n "$a" ] && [ "$a" != "$b" ] && ok "$e --mode hold runs, and differs from direct control" ||
     fail "$e --mode hold: mode '$mode', digest '$a' against direct's '$b'"
 done
@@ -57,5 +53,4 @@ else
   fail "sweep: $(cat "$tmp/e")"
 fi
 
-[ "$failures" -eq 0 ] && echo "test_plugin: all passed" || echo "test_plugin: $failures failure(s)"
-[ "$failures" -eq 0 ]
+finish test_plugin
