@@ -12,6 +12,7 @@ from report_common import NOT_TESTABLE, fmt, method, methods, num, sweep_section
 
 PROFILES = ("expert", "novice", "noisy", "laggy")
 CLASSES = ("obstacles", "bin", "objects", "table")
+PHASES = ("approach", "descend", "close", "lift", "carry", "release", "done", "stopped")  # the operator's
 PAPER_RATIO = 1.8  # direct / modulation completion time, Fig. 4 (bench/paper.toml)
 # What shows that a mode's own mechanism acted in a run (mean over its trials): the signal its
 # arbiter declares (activity.acted_cycles_fraction, `sabench config --modes`), or the whole arm's
@@ -53,6 +54,73 @@ def verdict(t, ratio, acted):
 def completes_nine_in_ten(r):
     """The acceptance of issues 21 and 22: at least 9 of every 10 trials of the run completed."""
     return num(r, "completed") >= 0.9 * num(r, "completion_time_s.n")
+
+
+def contacts(r):
+    """Obstacle and table contacts a trial (the baselines' acceptance, issue 22)."""
+    return num(r, "collisions_obstacles.mean") + num(r, "collisions_table.mean")
+
+
+def onsets_where(r):
+    """Where a run's obstacle and table contacts were, over its trials: "table in close 16, ..."
+    (collisions_<class>_<phase>), None where the results do not say."""
+    n = num(r, "completion_time_s.n")
+    parts = []
+    for c in ("obstacles", "table"):
+        for ph in PHASES:
+            v = num(r, f"collisions_{c}_{ph}.mean") * n
+            if math.isnan(v):
+                return None
+            if round(v) > 0:
+                parts.append(f"{c} in {ph} {round(v)}")
+    return ", ".join(parts) or "none"
+
+
+def onsets_total(r, key):
+    """Over the run's trials, the obstacle and table contacts counted by collisions_<class>_<key>."""
+    n = num(r, "completion_time_s.n")
+    return round(n * sum(num(r, f"collisions_{c}_{key}.mean") for c in ("obstacles", "table")))
+
+
+def losses(rep, by, modes, where):
+    """Issue 22: for each profile and method with more obstacle and table contacts a trial than
+    direct control, or fewer trials completed, by how much and where, from the runs' cycles."""
+    rows = []
+    for p in PROFILES:
+        d = by.get(("direct", p))
+        if d is None:
+            continue
+        for m in modes:
+            r = by.get((m, p))
+            if m == "direct" or r is None:
+                continue
+            more = contacts(r) - contacts(d)
+            fewer = num(d, "completed") - num(r, "completed")
+            if not (more > 1e-9 or fewer > 0):
+                continue
+            w, wd = onsets_where(r), onsets_where(d)
+            total = round(num(r, "completion_time_s.n") * contacts(r))
+            rows.append(
+                f"| {p} | {m} | {int(num(r, 'completed'))}/{int(num(r, 'completion_time_s.n'))} "
+                f"({int(num(d, 'completed'))}/{int(num(d, 'completion_time_s.n'))}) | "
+                f"{fmt(contacts(r))} ({fmt(contacts(d))}) | {fmt(more) if more > 1e-9 else '-'} | "
+                f"{w or '-'} | {wd or '-'} | "
+                + (f"{onsets_total(r, 'goal_wrong')} / {onsets_total(r, 'assisted')} of {total}" if w else "-")
+                + f" | {fmt(num(r, 'reliance_final.mean'), digits=2)} | "
+                f"{fmt(1e3 * num(r, 'margin_kept_m.mean'))} ({fmt(1e3 * num(d, 'margin_kept_m.mean'))}) |")
+    if not rows:
+        return
+    rep.add(f"Where a method has more obstacle and table contacts a trial than direct control, or completes fewer "
+            f"trials{where}, from its runs' cycles (docs/baselines.md \"Where a method loses to direct control\"): "
+            "the contact onsets over the run's trials by class and the operator's phase, the method's and direct "
+            "control's; of the method's, how many came while the operator went for an object the top predicted goal "
+            "was not, and how many in a cycle whose position command the method's assistance changed (g_A non-zero); "
+            "the operator's reliance on the assistance at the end of a trial (mean; it keeps (1 - rho) of its own "
+            "margin, docs/grasping.md) and the margin it kept near solids in transport (median whole-arm clearance, "
+            "mm), the method's and direct control's.", "",
+            "| profile | method | completed (direct) | obstacle + table contacts a trial (direct) | more by | where: method "
+            "| where: direct | top goal wrong / assistance acting | rho at the end | margin kept (direct) |",
+            "|---|---|---|---|---|---|---|---|---|---|", *rows, "")
 
 
 def operator_alone(rep, direct, where):
@@ -142,7 +210,6 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
         pairs = [(p, by[(m, p)], by[("direct", p)]) for p in PROFILES if (m, p) in by and ("direct", p) in by]
         if not pairs:
             continue
-        contacts = lambda r: num(r, "collisions_obstacles.mean") + num(r, "collisions_table.mean")  # noqa: E731
         short = [f"{p}: {int(num(r, 'completed'))}/{int(num(r, 'completion_time_s.n'))} trials, obstacle + table "
                  f"contacts {fmt(contacts(r))} a trial against direct's {fmt(contacts(d))}"
                  for p, r, d in pairs if not completes_nine_in_ten(r) or contacts(r) > contacts(d)]
@@ -150,6 +217,7 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
                              "and table contacts a trial than direct control", not short))
         if short:
             rep.add(f"{m} falls short of the baselines' acceptance with: " + "; ".join(short) + ".", "")
+    losses(rep, by, modes, where)
     # Which mechanism would have to act for the paper's speed-up, from what was measured.
     paper = next((m for m in modes if mode_of[m] == "modulation"), None)  # the first modulation run: the paper's
     mod = [(p, by[(paper, p)], by[("direct", p)]) for p in PROFILES if (paper, p) in by and ("direct", p) in by]

@@ -451,6 +451,82 @@ TEST(Joystick, ReadsKernelEventsFromTheDevice) {
 }
 
 // An object on top of a pile in the bin is placed while its lower part is inside the walls.
+// Where the collisions were (contact_summary): each class's onsets (a bit set now, not the cycle
+// before; two objects at once are two) by the operator's phase, those with the top predicted goal
+// not the operator's target while it went for one, and those in a cycle the assistance changed.
+class ContactRows final : public Recorder {
+ public:
+  struct Row {
+    std::uint64_t contacts;
+    int phase, target, predicted, held;
+    double gA;
+  };
+  explicit ContactRows(const std::vector<Row>& rows) {
+    for (const Row& r : rows) {
+      row_ = r;
+      Cycle c;
+      c.out.g_A = Vec3(r.gA, 0, 0);
+      add(c, 0);
+    }
+  }
+
+ protected:
+  std::vector<std::string> extra_columns() const override {
+    return {"contacts", "phase", "target", "predicted", "held_obj"};
+  }
+  void extra(const Cycle&, std::vector<double>& v) const override {
+    v = {static_cast<double>(row_.contacts), static_cast<double>(row_.phase), static_cast<double>(row_.target),
+         static_cast<double>(row_.predicted), static_cast<double>(row_.held)};
+  }
+
+ private:
+  Row row_{};
+};
+
+TEST(GraspMetrics, ContactsByPhaseGoalAndAssistance) {
+  using E = GraspEnv;
+  const ContactRows rec(
+      {{0, 0, 1, 1, -1, 0},
+       {E::kObstacleBit, 0, 1, 2, -1, 0},                    // approach, goal wrong
+       {E::kObstacleBit | E::kTableBit, 2, 1, 1, -1, 1e-4},  // the same obstacle; table in close, assisted
+       {E::kTargetTableBit, 2, 1, 1, -1, 0},                 // the grasp's own: not counted
+       {0b101, 4, 1, 0, 1, 0},                               // two objects while carrying
+       {E::kObstacleBit, -1, -1, -1, -1, 0}});               // done
+  nlohmann::json j;
+  contact_summary(rec, j);
+  EXPECT_EQ(j["collisions_obstacles_approach"], 1);
+  EXPECT_EQ(j["collisions_obstacles_close"], 0);
+  EXPECT_EQ(j["collisions_obstacles_done"], 1);
+  EXPECT_EQ(j["collisions_table_close"], 1);
+  EXPECT_EQ(j["collisions_objects_carry"], 2);
+  EXPECT_EQ(j["collisions_obstacles_goal_wrong"], 1);
+  EXPECT_EQ(j["collisions_objects_goal_wrong"], 0);  // held: the prediction is not asked
+  EXPECT_EQ(j["collisions_table_assisted"], 1);
+  EXPECT_EQ(j["collisions_obstacles_assisted"], 0);
+  int table = 0;
+  for (const char* ph : {"approach", "descend", "close", "lift", "carry", "release", "done", "stopped"})
+    table += j[std::string("collisions_table_") + ph].get<int>();
+  EXPECT_EQ(table, 1);
+}
+
+// In a whole trial the phases add up to the tally's onsets of each class (the laggy pilot, seed 1,
+// puts the fingers on the table at its first object).
+TEST(GraspMetrics, ContactsByPhaseAddUpToTheTally) {
+  Config c;
+  for (const char* set : {"operator.profile=\"laggy\"", "task.objects=1", "render.enabled=false"}) c.set(set);
+  Settings s = experiment_settings("grasp", c);
+  const auto g = grasp_setup(s);
+  GraspTrial t(*g, s, 1);
+  const TrialResult r = t.run(1, 1);
+  EXPECT_GT(r.tally.collisions(), 0);
+  for (int k = 0; k < kClasses; ++k) {
+    int sum = 0;
+    for (const char* ph : {"approach", "descend", "close", "lift", "carry", "release", "done", "stopped"})
+      sum += r.contacts[std::string("collisions_") + contact_class_name(k) + "_" + ph].get<int>();
+    EXPECT_EQ(sum, r.tally.onsets[static_cast<std::size_t>(k)]) << contact_class_name(k);
+  }
+}
+
 TEST(GraspScene, AnObjectOnAPileInTheBinIsPlaced) {
   ModelPtr m = scene_load("grasp");
   const GraspScene s = grasp_scene_make(m.get());

@@ -2,7 +2,12 @@
 // MaxEnt goal predictor (grasp/goal_predictor.hpp): the policy against finite differences of the
 // value, the predictor's update from the operator's motion (cap, margin, following a turn), the
 // arbiter's sum, spraying refused, and a whole grasping trial.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -151,6 +156,39 @@ TEST(Hindsight, GraspTrialCompletesAndAssists) {
   EXPECT_GT(r[1].activity["prediction_maxent_correct_cycles_fraction"].get<double>(), 0.5);
   EXPECT_LE(r[1].tally.onsets[kTable] + r[1].tally.onsets[kObstacle],
             r[0].tally.onsets[kTable] + r[0].tally.onsets[kObstacle]);
+}
+
+// While an object is held the orientation goal is the yaw it was grasped at (GraspPolicy): the
+// recorded (rate-limited) yaw goal stays within the arm's own tracking of a fixed goal over the
+// carry (direct control's: 0.07 rad with the expert, seed 1). A goal of the current yaw each cycle
+// held nothing: the yaw drifted with the arm, 1.1 rad over this carry.
+TEST(Hindsight, TheGraspYawIsKeptWhileCarrying) {
+  std::string csv;
+  const TrialResult r = grasp_short_trial("hindsight", &csv);
+  ASSERT_EQ(r.stop_reason, "completed");
+  std::istringstream in(csv);
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  for (std::istringstream h(line); std::getline(h, cell, ',');) head.push_back(cell);
+  const auto col = [&](const char* name) { return std::find(head.begin(), head.end(), name) - head.begin(); };
+  const auto held_c = col("held_obj"), yaw_c = col("yaw_goal_rad");
+  ASSERT_LT(yaw_c, static_cast<long>(head.size()));
+  double prev_held = -1, yaw0 = NAN, drift = 0;
+  int carried = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    for (std::istringstream l(line); std::getline(l, cell, ',');) v.push_back(std::stod(cell));
+    const double held = v[static_cast<std::size_t>(held_c)], yaw = v[static_cast<std::size_t>(yaw_c)];
+    if (held >= 0 && prev_held == held) {  // the cycle it took hold is the policy's last without
+      if (std::isnan(yaw0)) yaw0 = yaw;
+      drift = std::max(drift, std::abs(std::remainder(yaw - yaw0, 2 * M_PI)));
+      ++carried;
+    }
+    prev_held = held;
+  }
+  EXPECT_GT(carried, 50);
+  EXPECT_LT(drift, 0.15);
 }
 
 }  // namespace

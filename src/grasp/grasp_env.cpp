@@ -172,12 +172,11 @@ void GraspEnv::after_step(const Cycle& c) {
   // per class; the fingers on the table at the target while closed apart.
   const std::uint64_t onsets = mask_ & ~prev_mask_;
   prev_mask_ = mask_;
-  const std::uint64_t bits[kClasses] = {kObstacleBit, kBinBit, kObjectBits, kTableBit};
   onset_ = false;
   for (int k = 0; k < kClasses; ++k) {
-    const int n = std::popcount(onsets & bits[k]);  // objects: one per object
+    const int n = std::popcount(onsets & kClassBits[k]);  // objects: one per object
     tally_.onsets[static_cast<std::size_t>(k)] += n;
-    tally_.cycles[static_cast<std::size_t>(k)] += (mask_ & bits[k]) ? 1 : 0;
+    tally_.cycles[static_cast<std::size_t>(k)] += (mask_ & kClassBits[k]) ? 1 : 0;
     onset_ = onset_ || n > 0;
   }
   if (stopped()) ++tally_.stop_cycles;

@@ -69,6 +69,8 @@ class GraspEnv final : public Environment {
   static constexpr std::uint64_t kTargetTableBit = std::uint64_t{1} << 33;
   static constexpr std::uint64_t kObstacleBit = std::uint64_t{1} << 34;
   static constexpr std::uint64_t kBinBit = std::uint64_t{1} << 35;
+  // The bits of each counted class, in ContactClass order.
+  static constexpr std::uint64_t kClassBits[kClasses] = {kObstacleBit, kBinBit, kObjectBits, kTableBit};
 
   // order: the objects to clear (grasp_order). InputError when the scene lacks what the task needs.
   GraspEnv(const mjModel* m, const Arm& arm, const GraspScene& s, std::vector<int> order, const GraspEnvParams& p,

@@ -1,6 +1,8 @@
 #include "grasp/grasp_experiment.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -240,6 +242,41 @@ void prediction_summary(const Recorder& rec, nlohmann::json& out) {
   out["prediction_maxent_entropy_mean_nats"] = n ? h / n : 0.0;
 }
 
+void contact_summary(const Recorder& rec, nlohmann::json& out) {
+  using Ph = OperatorModel::Phase;
+  constexpr int kPhases = static_cast<int>(Ph::Stopped) + 1;
+  const std::vector<double> contacts = rec.column("contacts"), phase = rec.column("phase"),
+                            target = rec.column("target"), pred = rec.column("predicted"),
+                            held = rec.column("held_obj");
+  const std::vector<CycleRow>& rows = rec.rows();
+  std::array<std::array<int, kPhases>, kClasses> by{};
+  std::array<int, kClasses> wrong{}, assisted{};
+  std::uint64_t prev = 0;
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const auto mask = static_cast<std::uint64_t>(contacts[i]);
+    const std::uint64_t on = mask & ~prev;  // GraspEnv::after_step's onsets
+    prev = mask;
+    if (!on) continue;
+    const int ph = phase[i] < 0 ? static_cast<int>(Ph::Done) : std::clamp(static_cast<int>(phase[i]), 0, kPhases - 1);
+    const bool goal_wrong = target[i] >= 0 && held[i] < 0 && pred[i] != target[i];
+    const bool acted = rows[i].g_A.squaredNorm() > 0;
+    for (int k = 0; k < kClasses; ++k) {
+      const int n = std::popcount(on & GraspEnv::kClassBits[k]);
+      by[static_cast<std::size_t>(k)][static_cast<std::size_t>(ph)] += n;
+      wrong[static_cast<std::size_t>(k)] += goal_wrong ? n : 0;
+      assisted[static_cast<std::size_t>(k)] += acted ? n : 0;
+    }
+  }
+  for (int k = 0; k < kClasses; ++k) {
+    const std::string c = std::string("collisions_") + contact_class_name(k) + "_";
+    for (int ph = 0; ph < kPhases; ++ph)
+      out[c + OperatorModel::phase_name(static_cast<Ph>(ph))] =
+          by[static_cast<std::size_t>(k)][static_cast<std::size_t>(ph)];
+    out[c + "goal_wrong"] = wrong[static_cast<std::size_t>(k)];
+    out[c + "assisted"] = assisted[static_cast<std::size_t>(k)];
+  }
+}
+
 GraspTrial::GraspTrial(const GraspSetup& g, const Settings& s, std::uint64_t seed)
     : GraspTrial(g, s, command_source_make(g.p.source, g.p.op, g.scene, g.order, g.p.common.dt, seed, g.op)) {}
 
@@ -287,6 +324,7 @@ TrialResult GraspTrial::run(int trial, std::uint64_t seed, const std::function<v
   arbiter_acted(arbiter->name(), r.activity);
   const std::vector<double> acting = rec.column("clearance_acting");
   prediction_summary(rec, r.activity);
+  contact_summary(rec, r.contacts);
   r.activity["clearance_acting_cycles_fraction"] =
       acting.empty()
           ? 0.0
@@ -343,6 +381,7 @@ nlohmann::json result_json(const TrialResult& r) {
     j["contact_cycles_" + c] = t.cycles[static_cast<std::size_t>(k)];
     j["min_clearance_" + c + "_m"] = t.min_clearance[static_cast<std::size_t>(k)];
   }
+  j.update(r.contacts);
   return j;
 }
 

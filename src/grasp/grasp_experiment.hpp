@@ -68,6 +68,7 @@ struct TrialResult {
   int approaches = 0;               // its close approaches that ended clear
   nlohmann::json solver, activity;  // solver_summary, activity_summary
   nlohmann::json operation;  // operator_summary (grasp/grasp_operator.hpp): time per phase, margin kept, the floor
+  nlohmann::json contacts;   // contact_summary: collision onsets per class by phase, goal and assistance
 };
 
 // The grasping columns besides the common ones.
@@ -91,6 +92,12 @@ class GraspRecorder final : public Recorder {
 // true target; the cycles after the operator turns to a new object until the prediction follows
 // (mean over the turns followed) and the turns not followed; the MaxEnt distribution's entropy.
 void prediction_summary(const Recorder& rec, nlohmann::json& out);
+// Where a trial's collisions were, from its cycles (the contacts column's onsets, as GraspEnv
+// counts them): per class, the onsets in each phase of the operator
+// (collisions_<class>_<phase>), those while the operator went for an object the policies' top
+// goal was not (collisions_<class>_goal_wrong), and those in a cycle whose position command the
+// mode's assistance changed (g_A non-zero: collisions_<class>_assisted).
+void contact_summary(const Recorder& rec, nlohmann::json& out);
 
 // Whether the operator stalled in some trial (issue 21: no stall is at most 3): of each phase it
 // moves or waits in (approach to release), the longest time a trial spent in it over the median
