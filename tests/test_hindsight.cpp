@@ -177,9 +177,10 @@ TEST(Hindsight, TheGraspYawIsKeptWhileCarrying) {
   double prev_held = -1, yaw0 = NAN, drift = 0;
   int carried = 0;
   while (std::getline(in, line)) {
-    std::vector<double> v;
-    for (std::istringstream l(line); std::getline(l, cell, ',');) v.push_back(std::stod(cell));
-    const double held = v[static_cast<std::size_t>(held_c)], yaw = v[static_cast<std::size_t>(yaw_c)];
+    std::vector<std::string> v;
+    for (std::istringstream l(line); std::getline(l, cell, ',');) v.push_back(cell);
+    const double held = std::stod(v.at(static_cast<std::size_t>(held_c)));
+    const double yaw = std::stod(v.at(static_cast<std::size_t>(yaw_c)));
     if (held >= 0 && prev_held == held) {  // the cycle it took hold is the policy's last without
       if (std::isnan(yaw0)) yaw0 = yaw;
       drift = std::max(drift, std::abs(std::remainder(yaw - yaw0, 2 * M_PI)));
