@@ -104,7 +104,7 @@ def losses(rep, by, modes, where):
                 f"| {p} | {m} | {int(num(r, 'completed'))}/{int(num(r, 'completion_time_s.n'))} "
                 f"({int(num(d, 'completed'))}/{int(num(d, 'completion_time_s.n'))}) | "
                 f"{fmt(contacts(r))} ({fmt(contacts(d))}) | {fmt(more) if more > 1e-9 else '-'} | "
-                f"{w or '-'} | {wd or '-'} | "
+                f"{w or 'not in these results'} | {wd or 'not in these results'} | "
                 + (f"{onsets_total(r, 'goal_wrong')} / {onsets_total(r, 'assisted')} of {total}" if w else "-")
                 + f" | {fmt(num(r, 'reliance_final.mean'), digits=2)} | "
                 f"{fmt(1e3 * num(r, 'margin_kept_m.mean'))} ({fmt(1e3 * num(d, 'margin_kept_m.mean'))}) |")
