@@ -318,6 +318,99 @@ TEST(Operator, MarginRuleBoundsTheSpeedTowardsASolid) {
   EXPECT_NEAR(v_rel.y(), 0.01 / react, 1e-9);
 }
 
+// A grasp seen askew after lifting (the held object's offset from the gripper's axis beyond
+// tol_askew, judged against the fingers: no depth bias): the operator puts it down where it closed,
+// still holding it, opens, rises straight up and grasps again, its aim corrected by the offset it
+// saw, so that the second grasp is on the object's axis and carried. The robot follows the
+// commands exactly here (no delay, no noise, no dead zone); the object is held rigidly.
+TEST(Operator, AskewGraspIsPutDownAndGraspedAgainWithTheAimCorrected) {
+  ModelFixture f;
+  OperatorParams p = quiet_params();
+  p.delay = 0;
+  p.sigma_lateral = 0;
+  p.sigma_depth = 0.03;  // a depth bias large enough to miss the axis by more than tol_grasp
+  const double dt = 0.02;
+  const Vec3 w(-1, 0, -1);
+  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  // The first seed whose bias puts the aim more than 1.5 tol_askew off the object's axis.
+  std::uint64_t seed = 1;
+  while (
+      OperatorModel(p, f.scene, {0}, dt, seed, AssistanceMeasure{}, w, 0, {}, false).object_bias(0).head<2>().norm() <
+      1.5 * p.tol_grasp)
+    ++seed;
+  OperatorModel m(p, f.scene, {0}, dt, seed, AssistanceMeasure{}, w, 0, {}, false);
+  const Vec3 bias = m.object_bias(0), obj0 = f.view.objects[0];
+  f.view.tcp = obj0 + bias + Vec3(0, 0, p.approach_height);
+  Vec3 hold = Vec3::Zero();  // the object's offset from the tcp while held
+  bool held = false;
+  using Ph = OperatorModel::Phase;
+  const auto cycle = [&]() {
+    f.view.t += dt;
+    const Ph before = m.phase();
+    const OperatorCommand c = m.step(f.view);
+    f.view.tcp += c.stick * p.v_max * dt;
+    if (c.grip && !held && before == Ph::Close) {
+      held = true;
+      hold = f.view.objects[0] - f.view.tcp;
+    }
+    if (!c.grip) held = false;
+    if (held) f.view.objects[0] = f.view.tcp + hold;
+    return c;
+  };
+  int n = 0;
+  while (m.phase() != Ph::Lift && n++ < 1000) cycle();
+  ASSERT_EQ(m.phase(), Ph::Lift);
+  const double z_closed = f.view.tcp.z();
+  while (m.phase() == Ph::Lift && n++ < 2000) cycle();
+  // Seen askew: down again, still holding.
+  ASSERT_EQ(m.phase(), Ph::Descend);
+  EXPECT_EQ(m.askew(), 1);
+  EXPECT_GT(hold.head<2>().norm(), p.tol_askew);
+  EXPECT_TRUE(cycle().grip);
+  while (m.phase() == Ph::Descend && n++ < 3000) cycle();
+  ASSERT_EQ(m.phase(), Ph::Release);
+  EXPECT_NEAR(f.view.tcp.z(), z_closed, p.tol_grasp);  // put down where it closed
+  EXPECT_FALSE(cycle().grip);
+  while (m.phase() == Ph::Release && n++ < 4000) cycle();
+  ASSERT_EQ(m.phase(), Ph::Approach);
+  // Its aim corrected by what it saw (no look noise here: exactly), and up first, straight.
+  EXPECT_LT(m.object_bias(0).head<2>().norm(), 1e-9);
+  EXPECT_NEAR(m.object_bias(0).z(), bias.z(), 1e-12);
+  const OperatorCommand up = cycle();
+  EXPECT_NEAR(up.stick.head<2>().norm(), 0.0, 1e-12);
+  EXPECT_GT(up.stick.z(), 0.1);
+  // The second grasp is on the axis and carried.
+  while (m.phase() != Ph::Carry && n++ < 8000) cycle();
+  ASSERT_EQ(m.phase(), Ph::Carry);
+  EXPECT_EQ(m.askew(), 1);
+  EXPECT_LT(hold.head<2>().norm(), p.tol_grasp);
+}
+
+// Held within tol_askew: no put-down, carried as it is.
+TEST(Operator, GraspWithinTheAskewToleranceIsCarried) {
+  ModelFixture f;
+  OperatorParams p = quiet_params();
+  p.delay = 0;
+  p.sigma_lateral = p.sigma_depth = 0;
+  const double dt = 0.02;
+  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  OperatorModel m(p, f.scene, {0}, dt, 1, AssistanceMeasure{}, Vec3(-1, 0, 0), 0, {}, false);
+  f.view.tcp = f.view.objects[0] + Vec3(0, 0, p.approach_height);
+  const Vec3 hold(0, 0.8 * p.tol_askew, -p.grasp_offset);  // held this far off the axis
+  using Ph = OperatorModel::Phase;
+  const auto cycle = [&]() {
+    f.view.t += dt;
+    f.view.tcp += m.step(f.view).stick * p.v_max * dt;
+    if (m.phase() == Ph::Lift) f.view.objects[0] = f.view.tcp + hold;  // held, off its axis
+  };
+  int n = 0;
+  while (m.phase() != Ph::Lift && n++ < 1000) cycle();
+  ASSERT_EQ(m.phase(), Ph::Lift);
+  while (m.phase() == Ph::Lift && n++ < 2000) cycle();
+  EXPECT_EQ(m.phase(), Ph::Carry);
+  EXPECT_EQ(m.askew(), 0);
+}
+
 // Direct control, every profile, a few short trials: all but at most one complete, the robot
 // stops at a collision (a stop for every trial with collisions, never more stops than onsets), and
 // no phase of a trial lasts more than 3 times its median over the trials (no stall). Issue 21 also

@@ -94,6 +94,11 @@ void operator_keys(KeyVisitor& v, OperatorParams& p) {
   v.number(p.open_time, {"operator.open_time", "s", "wait after opening"}, kNonNegative);
   v.number(p.lift_check, {"operator.lift_check", "m", "lift after which the operator checks the object came along"},
            kPositive);
+  v.number(p.tol_askew,
+           {"operator.tol_askew", "m",
+            "after lifting, the held object's offset from the gripper's axis beyond which the operator puts it down "
+            "and grasps again (assumed)"},
+           kPositive);
   v.integer(p.max_attempts, {"operator.max_attempts", "1", "attempts per object, then it is skipped"}, Range{1, 100});
   v.choice(p.controls,
            {"operator.controls", "",
@@ -241,6 +246,7 @@ double OperatorModel::yaw_to(const OperatorView& v) {
 
 void OperatorModel::next_object(const OperatorView& v) {
   attempts_ = 0;
+  put_down_ = false;
   phase_ = Phase::Approach;
   while (next_ < order_.size() && v.placed[order_[next_]]) ++next_;
   if (next_ < order_.size()) {
@@ -299,6 +305,7 @@ void OperatorModel::to_stick(const Vec3& v, double w, OperatorCommand& c) {
 void OperatorModel::retry_or_next(const OperatorView& view) {
   ++failures_;
   grip_ = false;
+  put_down_ = false;
   if (attempts_ >= p_.max_attempts) {
     given_up_[target_] = 1;
     next_object(view);
@@ -363,7 +370,7 @@ void OperatorModel::begin_stop(const OperatorView& view) {
   // A collision on the way down to the object says where its aim is off: it goes back above the
   // object with its aim moved away from what it touched (the contact normal's horizontal part, by
   // the lateral error the grasp tolerates), instead of coming down on the same spot.
-  if (resume_ == Phase::Descend && target_ >= 0) {
+  if (resume_ == Phase::Descend && target_ >= 0 && !put_down_) {
     resume_ = Phase::Approach;
     re_aim(view.contact_n);
   }
@@ -396,7 +403,12 @@ OperatorModel::Motion OperatorModel::approach(const OperatorView& view, const Ve
   // Over the object's surroundings the grasp itself brings the fingers near its neighbours:
   // there it accepts the grasp's tolerance as its margin, as in the descent.
   const double near = e.head<2>().norm() < route_.side ? std::max(room, p_.tol_grasp) : room;
-  Motion m{velocity_to(tcp, route_to(view, tcp, goal, route_.depth, -1), near, view.clearance_n), yaw_to(view)};
+  // After putting an askew grasp down it first rises straight up from it, the open fingers clear
+  // of its neighbours, and aims again from above.
+  if (rise_ && tcp.z() > goal.z() - p_.tol_coarse) rise_ = false;
+  const Vec3 to = rise_ ? Vec3(tcp.x(), tcp.y(), goal.z()) : route_to(view, tcp, goal, route_.depth, -1);
+  Motion m{velocity_to(tcp, to, near, view.clearance_n), yaw_to(view)};
+  if (rise_) return m;
   // Above the object is above it at any height up to the approach point's: a tool that is already
   // lower (brought there by the assistance, or by a failed grasp) comes down from where it is.
   if (e.head<2>().norm() < grasp_tolerance(view) + capture() && e.z() > -p_.tol_coarse && yaw_aligned())
@@ -405,6 +417,13 @@ OperatorModel::Motion OperatorModel::approach(const OperatorView& view, const Ve
 }
 
 OperatorModel::Motion OperatorModel::descend(const OperatorView& view, const Vec3& tcp, double room) {
+  if (put_down_) {  // an askew grasp: down to where it closed, still holding, then open
+    grip_ = true;
+    const Vec3 goal(hold_xy_.x(), hold_xy_.y(), lift_z0_);
+    const Motion m{velocity_to(tcp, goal, std::max(room, p_.tol_grasp), view.clearance_n), 0};
+    if ((goal - tcp).norm() < p_.tol_grasp) enter(Phase::Release, view.t);
+    return m;
+  }
   grip_ = false;
   const Vec3 obj = perceived_object(view, target_);
   if (fell_off(view, obj)) return {};
@@ -446,6 +465,22 @@ OperatorModel::Motion OperatorModel::lift(const OperatorView& view, const Vec3& 
   Motion m{velocity_to(tcp, goal, 1.0, view.clearance_n), 0};
   if (tcp.z() - lift_z0_ > p_.lift_check) {
     if (perceived_object(view, target_).z() - obj_z0_ > 0.5 * p_.lift_check) {
+      // Lifted, it sees how the object hangs between the fingers: its offset from the gripper's
+      // axis, judged against the fingers beside it (two things in contact: no depth bias; the
+      // look's 2 mm noise is left out against a tolerance of centimetres). Beyond tol_askew the
+      // object may slide out on the way: it puts it down and grasps again, its aim corrected by
+      // what it saw (while it has attempts left; on the last it carries it as it is).
+      Vec3 seen = view.objects[target_] - view.tcp;
+      seen.z() = 0;
+      if (seen.norm() > p_.tol_askew && attempts_ < p_.max_attempts) {
+        Vec3 off = perceived_object(view, target_) - (tcp + seen);  // where it sees it less where it is
+        off.z() = 0;
+        bias_[static_cast<std::size_t>(target_)] -= off;
+        put_down_ = true;
+        ++askew_;
+        enter(Phase::Descend, view.t);
+        return m;
+      }
       enter(Phase::Carry, view.t);
       drop_ = drop_point(view);
     } else {  // it did not come along: open and try again, or give up on it
@@ -475,6 +510,13 @@ OperatorModel::Motion OperatorModel::carry(const OperatorView& view, const Vec3&
 void OperatorModel::release(const OperatorView& view) {
   grip_ = false;
   const double waited = view.t - phase_t0_;
+  if (put_down_) {  // put down askew: once open, it goes for the object again, from above
+    if (waited >= p_.open_time) {
+      retry_or_next(view);
+      rise_ = phase_ == Phase::Approach;
+    }
+    return;
+  }
   if (waited >= p_.open_time && view.placed[target_]) next_object(view);
   else if (waited >= p_.open_time + 1.5) retry_or_next(view);  // it missed the bin: go and get it again
 }

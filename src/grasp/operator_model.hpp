@@ -20,6 +20,10 @@
 //     tol_coarse), next; through the order, it looks over the table once more and goes again for
 //     any object not in the bin (a drop that did not land) it has not given up on. Above an object
 //     is above it at any height up to the approach point's: from lower it comes down from there.
+//     Lifted, it sees the held object's offset from the gripper's axis (against the fingers beside
+//     it: no depth bias, the look's noise only); beyond tol_askew it puts the object down where it
+//     closed, opens, rises straight up and grasps again, its aim at that object corrected by the
+//     offset it saw (on the last attempt it carries it as it is).
 //  3. Speed. Alignment by Fitts' law, closed loop: v = k e with k = ln 2 / b (an exponential
 //     approach from D to within W takes b log2(D/W)); W over an object is what the grasp leaves
 //     for the lateral error (tol_grasp with the fingers across the narrow side, less what a box
@@ -111,6 +115,7 @@ struct OperatorParams {
   double open_time = 0.4;         // s after opening
   double lift_check = 0.05;       // m of lift after which the operator checks the object came along
   int max_attempts = 4;           // per object, then it is skipped
+  double tol_askew = 0.02;        // m, a held object's offset from the gripper's axis it puts down and grasps again
   // Yaw (issue 21 item 4): what the gamepad commands, and aligning the yaw as a Fitts task.
   std::string controls = "translation";  // operator.controls: "translation" (the paper) | "translation_yaw"
   double omega_max = 1.0;                // rad/s of yaw at full deflection of the yaw stick
@@ -187,6 +192,7 @@ class OperatorModel {
   int stops() const { return stops_; }                    // protective stops it went through
   double perceived_clearance() const { return c_perc_; }  // of the last cycle, m
   int approaches() const { return approaches_; }          // close approaches that ended clear
+  int askew() const { return askew_; }                    // grasps it saw askew after lifting and put down again
   const Pilot& pilot() const { return pilot_; }
   const Vec3& object_bias(int k) const { return bias_[static_cast<std::size_t>(k)]; }  // how wrong it sees object k, m
 
@@ -247,6 +253,9 @@ class OperatorModel {
   Vec3 drop_ = Vec3::Zero();  // where over the bin this object is released
   int attempts_ = 0, attempts_total_ = 0, failures_ = 0;
   bool grip_ = false;
+  bool put_down_ = false;  // putting an askew grasp down again (Descend, then Release)
+  bool rise_ = false;      // after it: straight up to the approach height first
+  int askew_ = 0;
   // Reliance.
   double rho_ = 0, m_req_ = 0, c_perc_ = 0;
   Vec3 tcp_last_ = Vec3::Zero();
