@@ -411,7 +411,7 @@ TEST(Operator, GraspWithinTheAskewToleranceIsCarried) {
   EXPECT_EQ(m.askew(), 0);
 }
 
-// Direct control, every profile, a few short trials: all but at most one complete, the robot
+// Direct control, every profile, a few short trials: all complete, the robot
 // stops at a collision (a stop for every trial with collisions, never more stops than onsets), and
 // no phase of a trial lasts more than 3 times its median over the trials (no stall). Issue 21 also
 // asks for at most 0.5 obstacle contacts a trial: the noisy profile is above it (docs/grasping.md
@@ -438,7 +438,8 @@ TEST(Operator, CompletesInDirectControlAndStopsAtCollisions) {
       EXPECT_EQ(r.tally.stops > 0, r.tally.collisions() > 0) << profile << " trial " << i + 1;
       ops.push_back(r.operation);
     }
-    EXPECT_GE(completed, trials - 1) << profile;
+    // At least 9 of 10 (issue 21): of 3, all (the novice's drops in the carry are now regrasped).
+    EXPECT_EQ(completed, trials) << profile;
     // No stall (issue 21): no trial spends more than 3 times the trials' median in any phase.
     const nlohmann::json stall = grasp_phase_stall(ops);
     EXPECT_LE(stall["ratio"].get<double>(), 3.0) << profile << ": " << stall["phase"].get<std::string>();
