@@ -435,4 +435,51 @@ holds 2 "$w" "" "--jobs: value '2.5': expected an integer from 1 to 4096" -- "$s
 cp -r "$tmp/sw" "$tmp/sw_loop" && ln -s .. "$tmp/sw_loop/runs/0000/loop"
 holds 1 "$w" "" "cannot copy '$tmp/sw_loop/runs/0000'" -- "$sabench" merge "$tmp/sw_loop" --out "$w/m_loop"
 
+echo "--- 12. fourth round (issue 19): another result never changed, true hints, bounded keys, read as typed"
+# A path inside an earlier result that is not --out: refused before anything runs (it would be lost or
+# make the next run into that result refuse it).
+holds 2 "$w" "" "--video '$w/res/v.mp4' is inside '$w/res', an earlier sabench result" -- "${spray[@]}" --out "$w/v3" --video "$w/res/v.mp4"
+holds 2 "$w" "" "--out '$w/res/sub' is inside '$w/res', an earlier sabench result" -- "${spray[@]}" --out "$w/res/sub"
+holds 2 "$w" "" "--out '$w/res/x.png' is inside '$w/res'" -- "$sabench" render --scene spray --width 32 --height 24 --out "$w/res/x.png"
+holds 2 "$w" "" "--report '$w/res/r.md' is inside '$w/res'" -- "$sabench" compare "$tmp/F" "$R" --report "$w/res/r.md"
+# compare --update copies figures/ and scenes/: a link that loops or names a device is bad input.
+for kind in loop zero; do
+  rm -rf "$tmp/F_$kind" && cp -r "$tmp/F" "$tmp/F_$kind" && mkdir -p "$tmp/F_$kind/figures"
+  if [ $kind = loop ]; then ln -s . "$tmp/F_$kind/figures/self"; else ln -s /dev/zero "$tmp/F_$kind/figures/z.png"; fi
+  holds 2 "$R" "" "compare --update: '$tmp/F_$kind/figures/" "is a symbolic link: a reference holds only files and directories; nothing was changed" -- \
+    "$sabench" compare "$tmp/F_$kind" "$R" --update
+done
+# merge's hint names a sweep file that exists, or says it is not found (a reference names bench/tiny.toml).
+holds 1 "$R" "" "complete them by running the sweep file they came from (sweep.json names 'bench/tiny.toml', which is not found)" -- \
+  "$sabench" merge "$R/tiny" --out "$tmp/m_ref"
+printf 'experiment = "spray"\n[quick]\nexperiment = "grasp"\n' >"$tmp/quick_exp.toml"
+holds 2 "$w" "" "$tmp/quick_exp.toml:3: key 'quick.experiment': not allowed in [quick]" -- "$sabench" sweep "$tmp/quick_exp.toml" --quick --out "$w/x"
+holds 2 "$w" "" "key 'run.time_limit'" "expected a finite number > 0 and <= 3600 (a trial simulates and records every cycle" -- \
+  "$sabench" grasp --check --set run.time_limit=1e300
+holds 2 "$w" "" "expected an MJCF .xml path or a scene name (grasp, grasp_rotated, spray, spray_curved)" -- "${spray[@]}" --check --set scene=nope
+# The kernel's warning agrees with the run: a plan on the cut-off is no "can never act"; 1e308 m is readable.
+cases=$((cases + 1))
+"${spray[@]}" --set modulation.beta=kernel --set modulation.sigma=1e308 --out "$w/ks" >/dev/null 2>"$tmp/ks.err"
+acted=$(json_value "$w/ks/metrics.json" "d['activity']['gA_nonzero_cycles_fraction']" 2>/dev/null)
+if grep -q "can never act" "$tmp/ks.err" || ! grep -qF "sigma 1e+308 m" "$tmp/ks.err" || ! grep -qF "lies exactly on the cut-off" "$tmp/ks.err"; then
+  fail "kernel sigma 1e308 (acted on $acted of the cycles): $(cat "$tmp/ks.err")"
+else
+  echo "ok: the kernel on its cut-off: no 'can never act' (the run acts on $acted of the cycles), sigma shown as 1e+308 m"
+fi
+# An integer option is read as typed: 010 is ten, not octal 8.
+holds 0 "$w" o10.png -- "$sabench" render --scene spray --width 010 --height 24 --out "$w/o10.png"
+[ "$(file -b "$w/o10.png" | grep -o '[0-9]* x [0-9]*')" = "10 x 24" ] || fail "--width 010: $(file -b "$w/o10.png")"
+# Command logs: a byte-order mark is read as TOML reads it; a trailing comma is a value; a NUL or a
+# 1 MB value is shown escaped and cut on one line.
+printf '\xef\xbb\xbft,vx,vy,vz,grip\n0,0,0,0,0\n' >"$tmp/bom.csv"
+holds 0 "$w" "" -- "$sabench" grasp --check --log "$tmp/bom.csv"
+printf 't,vx,vy,vz,grip\n0,0,0,0,0,\n' >"$tmp/comma.csv"
+holds 2 "$w" "" "command log $tmp/comma.csv:2: row '0,0,0,0,0,': expected 5 comma-separated values t,vx,vy,vz,grip, got 6" -- \
+  "$sabench" grasp --check --log "$tmp/comma.csv"
+printf 't,vx,vy,vz,grip\n0,0,0,0\x000\n' >"$tmp/nul.csv"
+holds 2 "$w" "" "command log $tmp/nul.csv:2: row '0,0,0,0\\x000': expected 5 comma-separated values" -- "$sabench" grasp --check --log "$tmp/nul.csv"
+python3 -c "print('t,vx,vy,vz,grip'); print('0,' + '1' * 1000000 + ',0,0,0')" >"$tmp/long.csv"
+holds 2 "$w" "" "vx '1111" "(1000000 characters)': out of range" -- "$sabench" grasp --check --log "$tmp/long.csv"
+holds 2 "$w" "" "command log 'a\x0ab': cannot open" -- "$sabench" grasp --check --set operator.source=replay --set "operator.log=a"$'\n'"b"
+
 finish test_battery

@@ -66,7 +66,7 @@ void add_experiment_command(CLI::App& app, const ExperimentDef& def) {
       ->check(choice_arg(arbiter_names(), "a mode"));
   cmd->add_option("--trials", args->trials,
                   "Trials in the run (config key run.trials; default " + default_of("run.trials") + ")")
-      ->check(int_arg(1, 100000));
+      ->transform(int_arg(1, 100000));
   std::map<std::string, CLI::Option*> added;
   for (const ExperimentFlag& f : def.flags) {
     CLI::Option* opt = cmd->add_option(f.flag, args->flags[f.flag], std::string(f.help) + " (config key " + f.key + ")")

@@ -2,10 +2,12 @@
 // Exit status 1 when runs are missing (the merged directory is still written and can be completed
 // with `sabench sweep FILE --out OUT`), unless --allow-incomplete.
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "cli/common.hpp"
 #include "harness/merge.hpp"
+#include "util/data_dir.hpp"
 #include "util/error.hpp"
 
 namespace sa {
@@ -26,9 +28,23 @@ void run_merge(const MergeArgs& a) {
   std::string ids;
   for (size_t i = 0; i < m.missing.size() && i < 8; ++i) ids += (i ? ", " : "") + m.missing[i];
   if (m.missing.size() > 8) ids += ", ...";
+  // The sweep file as sweep.json names it (a reference names its checkout's bench/NAME.toml): the
+  // hint gives it only where it exists.
+  std::string file = m.sweep_file;
+  std::error_code ec;
+  if (!file.empty() && !std::filesystem::is_regular_file(file, ec) && std::filesystem::path(file).is_relative()) {
+    try {
+      if (const auto d = std::filesystem::path(data_dir()) / file; std::filesystem::is_regular_file(d, ec))
+        file = d.string();
+    } catch (const InputError&) {  // no data directory: the hint says the file is not found
+    }
+  }
+  const std::string how = std::filesystem::is_regular_file(file, ec)
+                              ? "complete them with: sabench sweep " + file + " --out " + a.out
+                              : "complete them by running the sweep file they came from (sweep.json names '" +
+                                    m.sweep_file + "', which is not found) with --out " + a.out;
   std::cerr << "sabench: " << (a.allow_incomplete ? "warning" : "error") << ": " << m.missing.size()
-            << " runs are finished in no input (" << ids << "); complete them with: sabench sweep " << m.sweep_file
-            << " --out " << a.out << "\n";
+            << " runs are finished in no input (" << ids << "); " << how << "\n";
   std::cout.flush();
   if (!a.allow_incomplete) std::exit(kExitRuntime);
 }

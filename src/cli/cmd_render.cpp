@@ -80,8 +80,8 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--scene", args->scene, "Scene file or name (grasp, spray, spray_curved)");
   cmd->add_option("--camera", args->camera, "Named camera (default: overview)");
   // The ranges of render.width and render.height (the scene's off-screen buffer may allow less).
-  cmd->add_option("--width", args->width, "Image width in pixels (1 to 1920)")->check(int_arg(1, 1920));
-  cmd->add_option("--height", args->height, "Image height in pixels (1 to 1080)")->check(int_arg(1, 1080));
+  cmd->add_option("--width", args->width, "Image width in pixels (1 to 1920)")->transform(int_arg(1, 1920));
+  cmd->add_option("--height", args->height, "Image height in pixels (1 to 1080)")->transform(int_arg(1, 1080));
   add_run_options(cmd, args->run, "Output PNG file", /*with_seed=*/false);
   cmd->footer("Example:\n  sabench render --scene spray --camera overview --out spray.png\nWrites the PNG file --out.");
   cmd->callback([args] { run_render(*args); });

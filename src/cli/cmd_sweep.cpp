@@ -88,10 +88,10 @@ void add_sweep_command(CLI::App& app) {
       app.add_subcommand("sweep", "Run a sweep file (bench/NAME.toml): parameters x seeds, in parallel, resumable");
   cmd->add_option("file", args->file, "Sweep file, e.g. bench/fig6.toml")->required()->check(path_arg(false));
   cmd->add_option("--jobs,-j", args->jobs, "Runs at a time (default: the sweep file's jobs, else the number of cores)")
-      ->check(int_arg(1, 4096));
+      ->transform(int_arg(1, 4096));
   cmd->add_option("--max-jobs", args->max_jobs,
                   "At most this many runs at a time, whatever --jobs or the sweep file say (e.g. a batch job's CPUs)")
-      ->check(int_arg(1, 4096));
+      ->transform(int_arg(1, 4096));
   cmd->add_option("--shard", args->shard,
                   "Run only slice I of N (I from 1), e.g. --shard 2/4; join with sabench merge (default 1/1: all)")
       ->type_name("I/N");

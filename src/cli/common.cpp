@@ -144,6 +144,7 @@ CLI::Validator int_arg(long long lo, long long hi) {
         const std::string range = "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
         if (s.empty() || err != std::errc() || end != s.data() + s.size()) return "value '" + s + "': " + range;
         if (v < lo || v > hi) return "value " + s + " is out of range: " + range;
+        s = std::to_string(v);  // as read here: CLI11 would take "010" as octal 8
         return "";
       },
       "INT in [" + std::to_string(lo) + " - " + std::to_string(hi) + "]");

@@ -44,7 +44,8 @@ inline constexpr std::size_t kPathMax = 3840;  // PATH_MAX 4096 less room for th
 CLI::Validator path_arg(bool output);
 // An existing regular file (not a directory, FIFO or device: reading those would block or fail).
 CLI::Validator regular_file_arg();
-// A whole number from lo to hi, e.g. "value 0 is out of range: expected an integer from 1 to 1920".
+// A whole number from lo to hi (use with transform: it passes the number on as read, in decimal), e.g. "value 0 is out
+// of range: expected an integer from 1 to 1920".
 CLI::Validator int_arg(long long lo, long long hi);
 
 // One of names, e.g. "'modulaton' is not a mode (did you mean modulation?): expected one of ...".

@@ -87,9 +87,10 @@ std::string trim(const std::string& s) {
 CommandLog command_log_read(const std::string& path) {
   // The key operator.log, not only --log: a FIFO or a device would block the read forever.
   if (const std::string kind = path_kind(path, /*follow=*/true); kind != "a regular file" && kind != "nothing")
-    throw InputError("command log '" + path + "' is " + kind + ": expected a regular file (a CSV command log)");
+    throw InputError("command log '" + text_cut(path, 400) + "' is " + kind +
+                     ": expected a regular file (a CSV command log)");
   std::ifstream in(path);
-  if (!in) throw InputError("command log '" + path + "': cannot open: " + std::strerror(errno));
+  if (!in) throw InputError("command log '" + text_cut(path, 400) + "': cannot open: " + std::strerror(errno));
   CommandLog log;
   std::vector<LogRow>& rows = log.rows;
   std::string line;
@@ -97,10 +98,11 @@ CommandLog command_log_read(const std::string& path) {
   bool header = false;
   std::size_t cols = 5;
   const auto fail = [&](const std::string& what) {
-    throw InputError("command log " + path + ":" + std::to_string(no) + ": " + what);
+    throw InputError("command log " + text_cut(path, 400) + ":" + std::to_string(no) + ": " + what);
   };
   while (std::getline(in, line)) {
     ++no;
+    if (no == 1 && line.rfind("\xef\xbb\xbf", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark, as TOML allows
     line = trim(line);
     for (const auto& [tag, into] : {std::pair{kLogGiven, &log.given}, std::pair{kLogConfig, &log.config}}) {
       const std::string t = trim(tag);
@@ -121,16 +123,21 @@ CommandLog command_log_read(const std::string& path) {
       for (char ch : line)
         if (ch != ' ') h += ch;
       if (h != "t,vx,vy,vz,grip" && h != "t,vx,vy,vz,grip,wz")
-        fail("header '" + line + "': expected 't,vx,vy,vz,grip' or 't,vx,vy,vz,grip,wz'");
+        fail("header '" + text_cut(line) + "': expected 't,vx,vy,vz,grip' or 't,vx,vy,vz,grip,wz'");
       cols = h.size() > 15 ? 6 : 5;
       header = true;
       continue;
     }
     std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(trim(cell));
+    // Every comma separates (getline would drop a trailing empty value: "0,0,0,0,0," is 6 values).
+    for (std::size_t a = 0;;) {
+      const std::size_t b = line.find(',', a);
+      f.push_back(trim(line.substr(a, b == std::string::npos ? std::string::npos : b - a)));
+      if (b == std::string::npos) break;
+      a = b + 1;
+    }
     if (f.size() != cols)
-      fail("row '" + line + "': expected " + std::to_string(cols) + " comma-separated values " +
+      fail("row '" + text_cut(line) + "': expected " + std::to_string(cols) + " comma-separated values " +
            (cols == 6 ? "t,vx,vy,vz,grip,wz" : "t,vx,vy,vz,grip") + ", got " + std::to_string(f.size()));
     double val[6] = {0, 0, 0, 0, 0, 0};
     static const char* const names[6] = {"t", "vx", "vy", "vz", "grip", "wz"};
@@ -142,12 +149,12 @@ CommandLog command_log_read(const std::string& path) {
       char* end = nullptr;
       val[i] = std::strtod(f[i].c_str(), &end);
       if (f[i].empty() || end != f[i].c_str() + f[i].size() || f[i].find_first_of("xX") != std::string::npos)
-        fail(std::string(names[i]) + " '" + f[i] + "': expected a number");
+        fail(std::string(names[i]) + " '" + text_cut(f[i]) + "': expected a number");
       if (errno == ERANGE && std::abs(val[i]) > 1)
-        fail(std::string(names[i]) + " '" + f[i] + "': out of range: expected a finite number");
-      if (!std::isfinite(val[i])) fail(std::string(names[i]) + " '" + f[i] + "': expected a finite number");
+        fail(std::string(names[i]) + " '" + text_cut(f[i]) + "': out of range: expected a finite number");
+      if (!std::isfinite(val[i])) fail(std::string(names[i]) + " '" + text_cut(f[i]) + "': expected a finite number");
     }
-    if (f[4] != "0" && f[4] != "1") fail("grip '" + f[4] + "': expected 0 (open) or 1 (closed)");
+    if (f[4] != "0" && f[4] != "1") fail("grip '" + text_cut(f[4]) + "': expected 0 (open) or 1 (closed)");
     LogRow r{val[0], Vec3(val[1], val[2], val[3]), f[4] == "1", val[5]};
     if (r.t < 0) fail("t " + f[0] + ": expected a time >= 0 s");
     if (!rows.empty() && r.t < rows.back().t)
@@ -156,10 +163,10 @@ CommandLog command_log_read(const std::string& path) {
     rows.push_back(r);
   }
   if (!header)
-    throw InputError("command log " + path + ":" + std::to_string(no) +
+    throw InputError("command log " + text_cut(path, 400) + ":" + std::to_string(no) +
                      ": empty file: expected the header 't,vx,vy,vz,grip' and rows");
   if (rows.empty())
-    throw InputError("command log " + path + ":" + std::to_string(no) +
+    throw InputError("command log " + text_cut(path, 400) + ":" + std::to_string(no) +
                      ": no rows after the header: expected at least one t,vx,vy,vz,grip row");
   return log;
 }

@@ -25,7 +25,8 @@ void grasp_keys(KeyVisitor& v, GraspParams& p) {
   grasp_task_keys(v, p.task);
   grasp_source_keys(v, p.source);
   operator_keys(v, p.op);
-  v.number(p.time_limit, {"run.time_limit", "s", "simulated time limit of a trial"}, kPositive);
+  v.number(p.time_limit, {"run.time_limit", "s", "simulated time limit of a trial"},
+           Range{0, 3600, true, false, "a trial simulates and records every cycle up to it: at most an hour"});
   v.choice(p.cycles_csv, {"record.cycles", "", "which trials write trial_<n>.csv"}, {"all", "first", "none"});
 }
 

@@ -288,6 +288,24 @@ void reference_write(const std::string& fresh, const std::string& ref) {
     if (const auto miss = sweep_incomplete(fresh + "/" + n, "the run's sweep " + n); !miss.empty())
       throw InputError("compare --update: " + miss.front() + " ('" + fresh + "/" + n +
                        "'): a reference is made from complete sweeps only; nothing was changed");
+  // figures/ and scenes/ are copied: only files and directories (a link may loop or name a device).
+  for (const char* d : {"figures", "scenes"}) {
+    const fs::path dir = fs::path(fresh) / d;
+    std::error_code ec;
+    const fs::file_type top = fs::symlink_status(dir, ec).type();
+    if (top == fs::file_type::not_found) continue;
+    if (top != fs::file_type::directory)
+      throw InputError("compare --update: '" + dir.string() + "' is " + path_kind(dir.string()) +
+                       ": expected a directory; nothing was changed");
+    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec)) {
+      const fs::file_type t = it->symlink_status(ec).type();
+      if (t != fs::file_type::regular && t != fs::file_type::directory)
+        throw InputError("compare --update: '" + it->path().string() + "' is " + path_kind(it->path().string()) +
+                         ": a reference holds only files and directories; nothing was changed");
+    }
+    if (ec) throw InputError("compare --update: cannot read '" + dir.string() + "': " + ec.message());
+  }
   // The new reference is built beside the old one and replaces it whole (OutputDir commit).
   OutputDir out(ref, OutputKind::Reference);
   std::error_code ec;

@@ -129,14 +129,19 @@ void check_top_keys(const Parser& p, const toml::table& t, const std::string& pr
       p.fail(&v, prefix + key,
              "renamed: the trials of a run are the config key run.trials, one key for every experiment: "
              "put \"run.trials\" = N into [base] (or [grid], [[cases]])");
+    // --quick makes the same sweep smaller: it cannot name another experiment.
+    const auto not_in_quick = [](const std::string& s) {
+      return s == "quick" || s == "description" || s == "experiment";
+    };
     const bool known = std::find(kTopKeys.begin(), kTopKeys.end(), key) != kTopKeys.end();
-    if (!known || (in_quick && (key == "quick" || key == "description"))) {
+    if (!known || (in_quick && not_in_quick(key))) {
       std::string list;
       for (const auto& s : kTopKeys)
-        if (!in_quick || (s != "quick" && s != "description")) list += (list.empty() ? "" : ", ") + s;
+        if (!in_quick || !not_in_quick(s)) list += (list.empty() ? "" : ", ") + s;
       p.fail(&v, prefix + key,
-             "unknown key; a sweep file has: " + list +
-                 " (config keys of the experiment go into [base], [grid] or [[cases]])");
+             (known ? "not allowed in [quick] (--quick makes the same sweep smaller); [quick] may hold: "
+                    : "unknown key; a sweep file has: ") +
+                 list + " (config keys of the experiment go into [base], [grid] or [[cases]])");
     }
   }
 }

@@ -1,9 +1,16 @@
 #include "robot/scene.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "util/data_dir.hpp"
 #include "util/error.hpp"
@@ -52,9 +59,22 @@ std::string scene_path(const std::string& name_or_path) {
   // Something that exists but is no file (a directory, a device, a FIFO) is named as what it is.
   if (const std::string kind = path_kind(name_or_path, /*follow=*/true); kind != "nothing")
     throw InputError("scene '" + shown + "' is " + kind + ": expected an MJCF .xml file or a scene name");
+  // The loadable scenes: the .xml files no other one includes (gripper.xml, nozzle.xml, ... are parts).
+  std::vector<std::string> files;
+  std::set<std::string> included;
+  const std::regex include_re(R"re(<include\s+file\s*=\s*"([^"]+)")re");
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().extension() != ".xml" || !e.is_regular_file(ec)) continue;
+    files.push_back(e.path().filename().string());
+    std::ifstream in(e.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (std::sregex_iterator m(text.begin(), text.end(), include_re), end; m != end; ++m)
+      included.insert(fs::path((*m)[1].str()).filename().string());
+  }
+  std::sort(files.begin(), files.end());
   std::string names;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().extension() == ".xml") names += (names.empty() ? "" : ", ") + e.path().stem().string();
+  for (const auto& f : files)
+    if (!included.count(f)) names += (names.empty() ? "" : ", ") + fs::path(f).stem().string();
   throw InputError("scene '" + shown + "': no such file (nor in " + dir +
                    "/); expected an MJCF .xml path or a scene name (" + names + ")");
 }

@@ -14,9 +14,11 @@ namespace {
 // The former fixed defaults, for a job without a logging delay (nothing to derive from).
 constexpr double kNoDelayRadius = 0.03, kNoDelayCutoff = 0.06;
 
+// A length in cm, or in m when that would be over 10 km (1e308 m is no "inf cm").
 std::string cm(double v) {
-  char b[32];
-  std::snprintf(b, sizeof(b), "%.2f cm", 100 * v);
+  char b[40];
+  if (std::abs(v) < 1e4) std::snprintf(b, sizeof(b), "%.2f cm", 100 * v);
+  else std::snprintf(b, sizeof(b), "%.3g m", v);
   return b;
 }
 
@@ -134,9 +136,19 @@ std::vector<std::string> acting_warnings(const std::function<bool(const std::str
                     geometry);
   }
   const bool g_A = uses("modulation.beta_0");
-  if (g_A && mod.beta == Modulation::Beta::Kernel && c.kernel_fraction == 0)
-    out.push_back("the kernel (sigma " + cm(mod.sigma) + ", cut-off " + cm(mod.cutoff) + ", beta_0 " +
-                  std::to_string(mod.beta_0) + ") can never act on the planned raster: every weight is 0; " + geometry);
+  // The kernel's support excludes its cut-off (modulation.cpp: d^2 < cutoff^2): a plan whose nearest
+  // logged point lies on the cut-off (the one-pass default, cutoff = L) gets weight 0 there, but
+  // the arm's path strays from the plan by millimetres, so the run may act: no "never".
+  const bool at_cutoff = std::abs(c.nearest_min - mod.cutoff) <= 1e-9 * mod.cutoff;
+  const std::string kernel = "the kernel (sigma " + cm(mod.sigma) + ", cut-off " + cm(mod.cutoff) + ", beta_0 " +
+                             std::to_string(mod.beta_0) + ")";
+  if (g_A && mod.beta == Modulation::Beta::Kernel && c.kernel_fraction == 0 && mod.beta_0 != 0 && at_cutoff)
+    out.push_back(kernel +
+                  ": the nearest logged point on the plan lies exactly on the cut-off, where the weight is 0: it "
+                  "acts only in cycles where the arm's path comes nearer than the plan; " +
+                  geometry);
+  else if (g_A && mod.beta == Modulation::Beta::Kernel && c.kernel_fraction == 0)
+    out.push_back(kernel + " can never act on the planned raster: every weight is 0; " + geometry);
   if (g_A && mod.beta == Modulation::Beta::Constant && mod.beta_0 == 0)
     out.push_back("constant beta with beta_0 = 0: g_A is 0 in every cycle");
   return out;

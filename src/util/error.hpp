@@ -25,10 +25,21 @@ struct RuntimeError : std::runtime_error {
 };
 
 // A user's text as an error message shows it: at most n characters, a longer one as its start and
-// its length ("aaaa... (100000 characters)"), so that one bad value never makes a 200 kB line.
+// its length ("aaaa... (100000 characters)"), so that one bad value never makes a 200 kB line; a
+// control character as \xNN (a NUL would end the message, a newline split its one line).
 inline std::string text_cut(const std::string& s, std::size_t n = 80) {
-  if (s.size() <= n) return s;
-  return s.substr(0, n) + "... (" + std::to_string(s.size()) + " characters)";
+  std::string out;
+  for (const char c : s.substr(0, n)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7f) {
+      out += c;
+      continue;
+    }
+    const char* hex = "0123456789abcdef";
+    out += std::string("\\x") + hex[u >> 4] + hex[u & 15];
+  }
+  if (s.size() <= n) return out;
+  return out + "... (" + std::to_string(s.size()) + " characters)";
 }
 
 }  // namespace sa

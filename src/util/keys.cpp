@@ -103,6 +103,7 @@ std::string Range::describe() const {
   std::string s = "a finite number";
   if (has_lo) s += (lo_open ? " > " : " >= ") + format_number(lo);
   if (has_hi) s += std::string(has_lo ? " and" : "") + (hi_open ? " < " : " <= ") + format_number(hi);
+  if (why) s += std::string(" (") + why + ")";
   return s;
 }
 

@@ -32,6 +32,7 @@ struct Range {
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = false;
   bool hi_open = false;
+  const char* why = nullptr;  // what the bounds protect, appended to the description
   bool contains(double v) const;
   std::string describe() const;  // "a number > 0 and <= 1.5"
 };

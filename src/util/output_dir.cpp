@@ -373,6 +373,24 @@ void output_refuse_reference(const std::string& path, const std::string& what) {
                      "): nothing is written into it but by sabench compare --update; give another path");
 }
 
+std::string result_holding(const std::string& path) {
+  const fs::path p = path_real(path);
+  std::vector<std::string> names;
+  for (fs::path a = p.parent_path(); !a.empty(); a = a.parent_path()) {
+    if (manifest_names(a, names) || legacy_result(a)) return a.string();
+    if (a == a.root_path()) return "";
+  }
+  return "";
+}
+
+void output_refuse_result(const std::string& path, const std::string& what) {
+  const std::string res = result_holding(path);
+  if (!res.empty())
+    throw InputError(what + " is inside '" + res +
+                     "', an earlier sabench result: another run's results are never changed (the next run into '" +
+                     res + "' would refuse what was added); give a path outside it, or inside this run's --out");
+}
+
 std::string path_inside(const std::string& dir, const std::string& path) {
   const fs::path d = path_real(dir), p = path_real(path);
   const fs::path rel = p.lexically_relative(d);
@@ -401,7 +419,10 @@ bool dir_first_checks(const std::string& dir, bool follow_link, const std::strin
 
 bool output_dir_exists(const std::string& dir, bool follow_link) {
   const std::string what = "--out '" + dir + "'";
-  if (!dir.empty()) output_refuse_reference(dir, what);
+  if (!dir.empty()) {
+    output_refuse_reference(dir, what);
+    output_refuse_result(dir, what);
+  }
   return dir_first_checks(dir, follow_link, what);
 }
 
@@ -438,6 +459,7 @@ void output_file_check(const std::string& path, const FileFormat& f, const std::
   if (path.empty()) throw InputError(option + " '': expected a file path");
   const fs::path p = normal_path(path);
   output_refuse_reference(path, what);
+  output_refuse_result(path, what);
   check_ancestors(p, what);
   const fs::file_status st = status_of(p, false, what);
   if (st.type() != fs::file_type::not_found && st.type() != fs::file_type::regular)

@@ -75,6 +75,12 @@ std::string reference_holding(const std::string& path);
 // InputError "WHAT is inside the committed reference 'ROOT' ..." when path is in one.
 void output_refuse_reference(const std::string& path, const std::string& what);
 
+// The earlier run result (a directory with the manifest, or a pre-manifest result) that holds
+// path, path itself excluded, or "". InputError "WHAT is inside ..." when there is one: a file or
+// directory added to another run's result would be lost or refused by the next run into it.
+std::string result_holding(const std::string& path);
+void output_refuse_result(const std::string& path, const std::string& what);
+
 // Where path lies inside dir (both resolved): its relative path, or "" when it is not inside.
 std::string path_inside(const std::string& dir, const std::string& path);
 
