@@ -207,20 +207,25 @@ hup_after() {
   wait "$pid"
 }
 exists() { [ -n "$(compgen -G "$1")" ]; }
+# stopped RC WANT ERRFILE MESSAGE WHAT: a run stopped by a signal exited WANT with MESSAGE in
+# ERRFILE, and left $w as it was ($before).
+stopped() {
+  cases=$((cases + 1))
+  if [ "$1" -ne "$2" ] || ! grep -qF "$4" "$3"; then
+    fail "$5: exit $1, stderr: $(cat "$3")"
+  elif [ "$before" != "$(snap "$w")" ]; then
+    fail "$5 changed $w: $(diff <(echo "$before") <(snap "$w") | head -n 5)"
+  else
+    echo "ok: [$2] $5"
+  fi
+}
 
 # SIGHUP during a single run: handled as SIGINT and SIGTERM are (exit 128 + 1, partial removed).
 before=$(snap "$w")
 env --default-signal=HUP "$sabench" spray --set render.enabled=false --out "$w/res" >/dev/null 2>"$tmp/hup.err" &
 hup_after $! exists "$w/.res.partial-*"
-rc=$?
-cases=$((cases + 1))
-if [ $rc -ne 129 ] || ! grep -qF "sabench: interrupted by SIGHUP: the partial results were removed, --out '$w/res' is as it was" "$tmp/hup.err"; then
-  fail "SIGHUP: exit $rc, stderr: $(cat "$tmp/hup.err")"
-elif [ "$before" != "$(snap "$w")" ]; then
-  fail "SIGHUP changed $w: $(diff <(echo "$before") <(snap "$w") | head -n 5)"
-else
-  echo "ok: [129] SIGHUP during a run: partial directory removed, the old result as it was"
-fi
+stopped $? 129 "$tmp/hup.err" "sabench: interrupted by SIGHUP: the partial results were removed, --out '$w/res' is as it was" \
+  "SIGHUP during a run: partial directory removed, the old result as it was"
 
 # A second sweep, and a merge, into the --out of a sweep that runs; then SIGHUP to that sweep.
 printf 'experiment = "spray"\nrepetitions = 3\n[base]\n"render.enabled" = false\n' >"$tmp/long.toml"
@@ -405,15 +410,8 @@ pid=$!
 for _ in $(seq 600); do exists "$w/vsig/.v.mp4.partial-*/.v.mp4.partial-*" && break; sleep 0.1; done
 kill -TERM $pid
 wait $pid
-rc=$?
-cases=$((cases + 1))
-if [ $rc -ne 143 ] || ! grep -qF "the partial results were removed, --video '$w/vsig/v.mp4' is as it was" "$tmp/vsig.err"; then
-  fail "SIGTERM with --video: exit $rc, stderr: $(cat "$tmp/vsig.err")"
-elif [ "$before" != "$(snap "$w")" ]; then
-  fail "SIGTERM with --video changed $w: $(diff <(echo "$before") <(snap "$w") | head -n 5)"
-else
-  echo "ok: [143] SIGTERM with --video outside --out: no hidden video left"
-fi
+stopped $? 143 "$tmp/vsig.err" "the partial results were removed, --video '$w/vsig/v.mp4' is as it was" \
+  "SIGTERM with --video outside --out: no hidden video left"
 # A FIFO where sabench reads back what it wrote (or a command log) is refused, never read (a hang).
 cp -r "$R" "$tmp/R_fifo" && rm "$tmp/R_fifo/tiny/runs.csv" && mkfifo "$tmp/R_fifo/tiny/runs.csv"
 holds 2 "$w" "" "'$tmp/R_fifo/tiny/runs.csv' is a FIFO: expected a regular file" -- timeout 20 "$sabench" compare "$tmp/F" "$tmp/R_fifo"
@@ -481,5 +479,19 @@ holds 2 "$w" "" "command log $tmp/nul.csv:2: row '0,0,0,0\\x000': expected 5 com
 python3 -c "print('t,vx,vy,vz,grip'); print('0,' + '1' * 1000000 + ',0,0,0')" >"$tmp/long.csv"
 holds 2 "$w" "" "vx '1111" "(1000000 characters)': out of range" -- "$sabench" grasp --check --log "$tmp/long.csv"
 holds 2 "$w" "" "command log 'a\x0ab': cannot open" -- "$sabench" grasp --check --set operator.source=replay --set "operator.log=a"$'\n'"b"
+
+echo "--- 13. a sweep's runs are written by the sweep alone"
+# Another run's --out, a video or a report inside a sweep would replace a run the sweep recorded
+# (the record then names a configuration its folder no longer holds): refused, the sweep unchanged.
+holds 2 "$tmp/sw" "" "--out '$tmp/sw/runs/0000' is inside the sweep '$tmp/sw': its runs are written by sabench sweep alone" -- \
+  "${spray[@]}" --mode modulation --out "$tmp/sw/runs/0000"
+holds 2 "$tmp/sw" "" "--out '$tmp/sw/extra' is inside the sweep '$tmp/sw'" -- "${spray[@]}" --out "$tmp/sw/extra"
+holds 2 "$tmp/sw" "" "--video '$tmp/sw/v.mp4' is inside the sweep '$tmp/sw'" -- "${spray[@]}" --out "$w/v13" --video "$tmp/sw/v.mp4"
+holds 2 "$tmp/sw" "" "--out '$tmp/sw/sub' is inside the sweep '$tmp/sw'" -- "$sabench" sweep "$tiny" --out "$tmp/sw/sub"
+# The sweep itself still reruns its own runs (the child's --out is the run the sweep started).
+rm -rf "$tmp/sw/runs/0001" "$tmp/sw/runs/0001.json"
+holds 0 "$w" "" -- "$sabench" sweep "$tiny" --out "$tmp/sw"
+cases=$((cases + 1))
+[ -s "$tmp/sw/runs/0001/metrics.json" ] && echo "ok: a resumed sweep writes its own run" || fail "the resumed sweep did not rerun run 0001"
 
 finish test_battery

@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "util/error.hpp"
+#include "util/output_dir.hpp"
 
 namespace sa {
 
@@ -32,13 +33,23 @@ namespace {
 
 // Forks this executable with argv, stdout and stderr into out_fd, in its own process group (so a
 // terminal's Ctrl-C reaches only the sweep, which then stops its children), dying with the parent.
-pid_t spawn(const std::vector<std::string>& argv, int out_fd) {
+pid_t spawn(const std::vector<std::string>& argv, int out_fd, const std::string& sweep_run = "") {
   // Everything the child needs is prepared before fork: after it, in a threaded parent, only
   // async-signal-safe calls are allowed until exec.
   std::vector<char*> args;
   args.reserve(argv.size() + 1);
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  // The parent's environment, its kSweepRunEnv replaced by this child's run directory (or none).
+  const std::string key = std::string(kSweepRunEnv) + "=";
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, key.c_str(), key.size()) != 0) env_text.emplace_back(*e);
+  if (!sweep_run.empty()) env_text.push_back(key + path_real(sweep_run));
+  std::vector<char*> env;
+  env.reserve(env_text.size() + 1);
+  for (auto& e : env_text) env.push_back(e.data());
+  env.push_back(nullptr);
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw RuntimeError(std::string("cannot start a run (fork): ") + std::strerror(errno));
@@ -57,7 +68,7 @@ pid_t spawn(const std::vector<std::string>& argv, int out_fd) {
     dup2(out_fd, 1);
     dup2(out_fd, 2);
     // The parent's own image, even if the file was rebuilt (replaced) while the sweep ran.
-    execv("/proc/self/exe", args.data());
+    execve("/proc/self/exe", args.data(), env.data());
     static const char msg[] = "sabench: error: cannot start the run: exec /proc/self/exe failed\n";
     if (write(2, msg, sizeof(msg) - 1) < 0) _exit(127);
     _exit(127);
@@ -68,11 +79,11 @@ pid_t spawn(const std::vector<std::string>& argv, int out_fd) {
 
 }  // namespace
 
-pid_t child_start(const std::vector<std::string>& argv, const std::string& log_path) {
+pid_t child_start(const std::vector<std::string>& argv, const std::string& log_path, const std::string& sweep_run) {
   const int log = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log < 0) throw RuntimeError("cannot write '" + log_path + "': " + std::strerror(errno));
   try {
-    const pid_t pid = spawn(argv, log);
+    const pid_t pid = spawn(argv, log, sweep_run);
     close(log);
     return pid;
   } catch (...) {

@@ -23,7 +23,9 @@ struct ChildExit {
 // Starts this same executable (/proc/self/exe; argv[0] is only its name) with stdout and stderr into log_path, in its
 // own process group (so a terminal's Ctrl-C reaches only the sweep, which then stops its children), dying with the
 // parent (PR_SET_PDEATHSIG). Throws RuntimeError if it cannot be started.
-pid_t child_start(const std::vector<std::string>& argv, const std::string& log_path);
+// sweep_run: the run directory a sweep's child writes, given to it as util/output_dir's kSweepRunEnv
+// (only that child may write inside the sweep).
+pid_t child_start(const std::vector<std::string>& argv, const std::string& log_path, const std::string& sweep_run = "");
 
 // Runs the child as child_start does, with its stdout and stderr read into `output`, and waits
 // for it (a short command: the configuration checks of a sweep).

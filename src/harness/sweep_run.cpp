@@ -232,7 +232,7 @@ bool run_one(SweepPool& w, const RunSpec& r) {
   {
     std::lock_guard<std::mutex> lock(w.mu);
     if (g_signal) return false;  // checked under the lock: the main thread stops every pid in `active`
-    pid = child_start(argv, run_log(w.o.out, r));
+    pid = child_start(argv, run_log(w.o.out, r), run_dir(w.o.out, r));
     w.active.insert(pid);
   }
   const ChildExit e = child_wait(pid, started);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -398,6 +399,26 @@ std::string path_inside(const std::string& dir, const std::string& path) {
   return rel.string();
 }
 
+std::string sweep_holding(const std::string& path) {
+  const fs::path p = path_real(path);
+  for (fs::path a = p.parent_path(); !a.empty(); a = a.parent_path()) {
+    if (regular_file(a / "sweep.json")) return a.string();
+    if (a == a.root_path()) return "";
+  }
+  return "";
+}
+
+void output_refuse_sweep(const std::string& path, const std::string& what) {
+  const std::string sweep = sweep_holding(path);
+  if (sweep.empty()) return;
+  const char* run = std::getenv(kSweepRunEnv);
+  // The run the sweep started into this directory, and what it writes inside its own --out.
+  if (run && *run && (path_real(path) == run || !path_inside(run, path).empty())) return;
+  throw InputError(what + " is inside the sweep '" + sweep +
+                   "': its runs are written by sabench sweep alone (rerun or resume the sweep with its --out '" +
+                   sweep + "'); give a path outside it");
+}
+
 namespace {
 
 // output_dir_exists without the reference rule (compare --update replaces a reference); `what`
@@ -422,6 +443,7 @@ bool output_dir_exists(const std::string& dir, bool follow_link) {
   if (!dir.empty()) {
     output_refuse_reference(dir, what);
     output_refuse_result(dir, what);
+    output_refuse_sweep(dir, what);
   }
   return dir_first_checks(dir, follow_link, what);
 }
@@ -460,6 +482,7 @@ void output_file_check(const std::string& path, const FileFormat& f, const std::
   const fs::path p = normal_path(path);
   output_refuse_reference(path, what);
   output_refuse_result(path, what);
+  output_refuse_sweep(path, what);
   check_ancestors(p, what);
   const fs::file_status st = status_of(p, false, what);
   if (st.type() != fs::file_type::not_found && st.type() != fs::file_type::regular)

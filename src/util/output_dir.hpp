@@ -81,6 +81,16 @@ void output_refuse_reference(const std::string& path, const std::string& what);
 std::string result_holding(const std::string& path);
 void output_refuse_result(const std::string& path, const std::string& what);
 
+// The environment variable a sweep sets for each run it starts: that run's directory (resolved).
+// Only that child writes inside the sweep; anything else there (another run's --out, a video, a
+// report) would replace a run the sweep recorded, or be refused by its next resume.
+inline constexpr const char* kSweepRunEnv = "SABENCH_SWEEP_RUN";
+// The sweep directory (an ancestor with sweep.json, path itself excluded) that holds path, or "".
+// InputError "WHAT is inside the sweep ..." when there is one and path is not the directory
+// kSweepRunEnv names.
+std::string sweep_holding(const std::string& path);
+void output_refuse_sweep(const std::string& path, const std::string& what);
+
 // Where path lies inside dir (both resolved): its relative path, or "" when it is not inside.
 std::string path_inside(const std::string& dir, const std::string& path);
 
