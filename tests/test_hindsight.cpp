@@ -158,11 +158,12 @@ TEST(Hindsight, GraspTrialCompletesAndAssists) {
             r[0].tally.onsets[kTable] + r[0].tally.onsets[kObstacle]);
 }
 
-// While an object is held the orientation goal is the yaw it was grasped at (GraspPolicy): the
-// recorded (rate-limited) yaw goal stays within the arm's own tracking of a fixed goal over the
-// carry (direct control's: 0.07 rad with the expert, seed 1). A goal of the current yaw each cycle
-// held nothing: the yaw drifted with the arm, 1.1 rad over this carry.
-TEST(Hindsight, TheGraspYawIsKeptWhileCarrying) {
+// With an object held there is no goal, and the policy gives no orientation: the yaw goal is the
+// operator's commanded one (R_h: a translation-only operator's is the home yaw the trial starts
+// at), so every carry ends there, within the arm's tracking (the recorded goal is a rate-limited
+// step from the effector's yaw). A goal of the current yaw each cycle held nothing: the yaw drifted with the
+// arm (1.1 rad over a carry); one latched at the grasp fought a yaw stick.
+TEST(Hindsight, WhileCarryingTheYawGoalIsTheOperatorsCommand) {
   std::string csv;
   const TrialResult r = grasp_short_trial("hindsight", &csv);
   ASSERT_EQ(r.stop_reason, "completed");
@@ -174,22 +175,28 @@ TEST(Hindsight, TheGraspYawIsKeptWhileCarrying) {
   const auto col = [&](const char* name) { return std::find(head.begin(), head.end(), name) - head.begin(); };
   const auto held_c = col("held_obj"), yaw_c = col("yaw_goal_rad");
   ASSERT_LT(yaw_c, static_cast<long>(head.size()));
-  double prev_held = -1, yaw0 = NAN, drift = 0;
+  double prev_held = -1, prev_yaw = NAN, home = NAN;
+  std::vector<double> ends;  // the goal at the end of each carry
   int carried = 0;
   while (std::getline(in, line)) {
     std::vector<std::string> v;
     for (std::istringstream l(line); std::getline(l, cell, ',');) v.push_back(cell);
     const double held = std::stod(v.at(static_cast<std::size_t>(held_c)));
     const double yaw = std::stod(v.at(static_cast<std::size_t>(yaw_c)));
-    if (held >= 0 && prev_held == held) {  // the cycle it took hold is the policy's last without
-      if (std::isnan(yaw0)) yaw0 = yaw;
-      drift = std::max(drift, std::abs(std::remainder(yaw - yaw0, 2 * M_PI)));
+    if (std::isnan(home)) home = yaw;                      // the first cycle: one step from the home yaw
+    const bool carrying = held >= 0 && prev_held == held;  // the cycle it took hold is the last with a goal
+    if (carrying) {
       ++carried;
+      prev_yaw = yaw;
+    } else if (!std::isnan(prev_yaw)) {
+      ends.push_back(prev_yaw);
+      prev_yaw = NAN;
     }
     prev_held = held;
   }
   EXPECT_GT(carried, 50);
-  EXPECT_LT(drift, 0.15);
+  ASSERT_FALSE(ends.empty());
+  for (double e : ends) EXPECT_NEAR(std::remainder(e - home, 2 * M_PI), 0.0, 0.05) << "a carry's end";
 }
 
 }  // namespace

@@ -60,12 +60,6 @@ void GraspPolicy::evaluate(const Cycle& c, double dt) {
   if (w_.size() != n) w_.resize(n), target_.resize(n), R_.resize(n), adv_.resize(n);
   const Vec3 x_after = c.phi + (c.in.h - c.phi) / dt * p_.ctg.apply_time;  // the operator's action applied for T
   const double yaw_now = gripper_yaw(c.R_phi);
-  // The grasp's yaw, latched when the object is taken: a goal of the current yaw each cycle would
-  // hold nothing, and the yaw drifted with the arm while carrying (hindsight, expert, seed 4: 0.7
-  // rad in 3 s of carry), so the next object needed a turn during its descent.
-  const int held = env_.held_object();
-  if (held >= 0 && held != held_) held_yaw_ = yaw_now;
-  held_ = held;
   const double floor = s.table_z + reach + p_.table_clearance;
   for (std::size_t k = 0; k < n; ++k) {
     if (v.placed[k]) continue;
@@ -98,9 +92,14 @@ void GraspPolicy::command(const Cycle& c, int goal, const std::vector<double>& p
   if (goal < 0) return;
   const std::size_t g = static_cast<std::size_t>(goal);
   const bool held = env_.held_object() >= 0;
-  if ((need & kPolicyRotation)) {
+  // With an object held there is no goal to assist towards: no orientation either, so every
+  // arbiter keeps the operator's commanded one (R_h), as the assisted command is the user's own
+  // without goals (Javdani et al.). A goal of the current yaw held nothing and the yaw drifted
+  // while carrying (hindsight, expert, seed 4: 0.7 rad in 3 s); one latched at the grasp fought a
+  // yaw stick and left the next object a longer turn (rotated scene: descent 4.1 -> 6.1 s).
+  if ((need & kPolicyRotation) && !held) {
     a.has_rotation = true;
-    a.R = held ? gripper_down(held_yaw_) : R_[g];  // keep the grasp while carrying
+    a.R = R_[g];
   }
   if (held || !(need & (kPolicyPoint | kPolicyGoals))) return;
   // The whole arm's clearance to the nearest solid but this goal and its support (the clearance

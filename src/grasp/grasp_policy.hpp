@@ -19,7 +19,7 @@
 // operator's action towards its waypoint, and the turn towards its g_t. Every policy velocity is
 // damped towards the nearest solid by the task's velocity damper (the clearance model's whole-arm
 // clearance, task.clearance.d_safe, .d_influence, .xi). While an object is held:
-// no step, the yaw it was grasped at kept (gripper down), no candidate goals.
+// no step, no orientation (the operator's commanded one holds), no candidate goals.
 #include <vector>
 
 #include "arbiter/arbiter.hpp"
@@ -63,8 +63,6 @@ class GraspPolicy {
   std::vector<int> tips_;
   double lateral_ = 0;  // the gripper's reach to the side of the tcp, m
   double dt_ = 0.02;
-  int held_ = -1;        // the object held at the last evaluate
-  double held_yaw_ = 0;  // the gripper's yaw when it took hold of it, rad
   std::vector<Vec3> w_, target_;
   std::vector<Mat3> R_;
   std::vector<double> adv_;
