@@ -347,7 +347,7 @@ TEST(Operator, AskewGraspIsPutDownAndGraspedAgainWithTheAimCorrected) {
   const auto cycle = [&]() {
     f.view.t += dt;
     const Ph before = m.phase();
-    const OperatorCommand c = m.step(f.view);
+    OperatorCommand c = m.step(f.view);
     f.view.tcp += c.stick * p.v_max * dt;
     if (c.grip && !held && before == Ph::Close) {
       held = true;

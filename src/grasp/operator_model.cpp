@@ -420,7 +420,7 @@ OperatorModel::Motion OperatorModel::descend(const OperatorView& view, const Vec
   if (put_down_) {  // an askew grasp: down to where it closed, still holding, then open
     grip_ = true;
     const Vec3 goal(hold_xy_.x(), hold_xy_.y(), lift_z0_);
-    const Motion m{velocity_to(tcp, goal, std::max(room, p_.tol_grasp), view.clearance_n), 0};
+    Motion m{velocity_to(tcp, goal, std::max(room, p_.tol_grasp), view.clearance_n), 0};
     if ((goal - tcp).norm() < p_.tol_grasp) enter(Phase::Release, view.t);
     return m;
   }

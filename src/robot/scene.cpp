@@ -154,6 +154,7 @@ std::string scene_nonfinite(const mjModel* m, const mjData* d) {
 
 std::vector<std::string> scene_cameras(const mjModel* m) {
   std::vector<std::string> names;
+  names.reserve(static_cast<std::size_t>(m->ncam));
   for (int i = 0; i < m->ncam; ++i) names.emplace_back(mj_id2name(m, mjOBJ_CAMERA, i));
   return names;
 }
