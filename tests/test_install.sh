@@ -53,7 +53,9 @@ tiny=(--set operator.points=20 --set operator.rows=1 --set run.approach_cycles=5
 "$bin" sweep "$src/tests/data/tiny_sweep.toml" --jobs 2 --out sweep >/dev/null
 [ "$(grep -c ',ok,' sweep/runs.csv)" -eq 3 ] || fail "the sweep did not finish its 3 runs: $(cat sweep/runs.csv)"
 echo "ok: the installed binary renders, sprays and sweeps from $work"
-"$bin" compare "$data/results" >compare.txt || fail "installed compare of the installed results/ against its default reference: exit $?"
+# A copy of the installed results/ as the run (compare R R is refused: a run matches itself).
+cp -r "$data/results" fresh
+"$bin" compare fresh >compare.txt || fail "installed compare of a copy of the installed results/ against its default reference: exit $?"
 grep -qF "against the reference $data/results" compare.txt || fail "installed compare did not default to $data/results: $(head -2 compare.txt)"
 echo "ok: the installed compare finds the installed reference share/sabench/results by itself"
 
