@@ -358,20 +358,25 @@ TEST(Operator, AskewGraspIsPutDownAndGraspedAgainWithTheAimCorrected) {
     return c;
   };
   int n = 0;
+  // Cycles while the model is in phase ph (a lambda: cppcheck takes the loop after an ASSERT on
+  // the same phase for one whose condition is always true).
+  const auto run_while = [&](Ph ph, int limit) {
+    while (m.phase() == ph && n++ < limit) cycle();
+  };
   while (m.phase() != Ph::Lift && n++ < 1000) cycle();
   ASSERT_EQ(m.phase(), Ph::Lift);
   const double z_closed = f.view.tcp.z();
-  while (m.phase() == Ph::Lift && n++ < 2000) cycle();
+  run_while(Ph::Lift, 2000);
   // Seen askew: down again, still holding.
   ASSERT_EQ(m.phase(), Ph::Descend);
   EXPECT_EQ(m.askew(), 1);
   EXPECT_GT(hold.head<2>().norm(), p.tol_askew);
   EXPECT_TRUE(cycle().grip);
-  while (m.phase() == Ph::Descend && n++ < 3000) cycle();
+  run_while(Ph::Descend, 3000);
   ASSERT_EQ(m.phase(), Ph::Release);
   EXPECT_NEAR(f.view.tcp.z(), z_closed, p.tol_grasp);  // put down where it closed
   EXPECT_FALSE(cycle().grip);
-  while (m.phase() == Ph::Release && n++ < 4000) cycle();
+  run_while(Ph::Release, 4000);
   ASSERT_EQ(m.phase(), Ph::Approach);
   // Its aim corrected by what it saw (no look noise here: exactly), and up first, straight.
   EXPECT_LT(m.object_bias(0).head<2>().norm(), 1e-9);
@@ -404,9 +409,14 @@ TEST(Operator, GraspWithinTheAskewToleranceIsCarried) {
     if (m.phase() == Ph::Lift) f.view.objects[0] = f.view.tcp + hold;  // held, off its axis
   };
   int n = 0;
+  // Cycles while the model is in phase ph (a lambda: cppcheck takes the loop after an ASSERT on
+  // the same phase for one whose condition is always true).
+  const auto run_while = [&](Ph ph, int limit) {
+    while (m.phase() == ph && n++ < limit) cycle();
+  };
   while (m.phase() != Ph::Lift && n++ < 1000) cycle();
   ASSERT_EQ(m.phase(), Ph::Lift);
-  while (m.phase() == Ph::Lift && n++ < 2000) cycle();
+  run_while(Ph::Lift, 2000);
   EXPECT_EQ(m.phase(), Ph::Carry);
   EXPECT_EQ(m.askew(), 0);
 }

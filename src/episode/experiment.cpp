@@ -83,7 +83,7 @@ EpisodeVideo::EpisodeVideo(const OutputDir& out, const std::string& path, Offscr
                            const RenderParams& p)
     : renderer_(renderer), camera_(p.camera) {
   if (path.empty()) return;
-  std::string file = path;
+  std::string file;
   if (const std::string in = video_inside(out.final_path(), path); !in.empty()) {
     file = out.file(in);
     std::error_code ec;
