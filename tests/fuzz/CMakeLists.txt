@@ -23,7 +23,8 @@ add_executable(fuzz_command_log fuzz_command_log.cpp
   ${PROJECT_SOURCE_DIR}/src/grasp/operator_profile.cpp ${PROJECT_SOURCE_DIR}/src/grasp/pilot.cpp
   ${PROJECT_SOURCE_DIR}/src/grasp/grasp_scene.cpp ${PROJECT_SOURCE_DIR}/src/robot/scene.cpp
   ${PROJECT_SOURCE_DIR}/src/util/config.cpp ${PROJECT_SOURCE_DIR}/src/util/keys.cpp
-  ${PROJECT_SOURCE_DIR}/src/util/data_dir.cpp ${PROJECT_SOURCE_DIR}/src/harness/run_process.cpp)
+  ${PROJECT_SOURCE_DIR}/src/util/data_dir.cpp ${PROJECT_SOURCE_DIR}/src/harness/run_process.cpp
+  ${PROJECT_SOURCE_DIR}/src/util/output_dir.cpp)
 target_include_directories(fuzz_command_log PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(fuzz_command_log PRIVATE mujoco::mujoco Eigen3::Eigen tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json)
