@@ -519,31 +519,47 @@ void output_parents_remove(const std::vector<std::string>& made) {
   for (const auto& d : made) fs::remove(d, ec);  // deepest first; only while empty
 }
 
-OutputDir::OutputDir(std::string dir, OutputKind kind) : dir_(std::move(dir)), kind_(kind) {
-  output_dir_check(dir_, kind_);
-  const fs::path p = normal_path(dir_);
-  std::error_code ec;
-  made_ = output_parents_make(dir_);
+namespace {
+
+// The hidden .NAME.partial-PID sibling of path that an OutputDir or OutputFile writes into: the
+// missing parents made (into made), stale partials of earlier runs removed, the signal handler's
+// slot claimed before the directory exists (a signal then finds nothing to remove). Throws
+// RuntimeError "WHAT: FAILED: ..." with everything undone.
+std::string partial_make(const std::string& path, const std::string& what, const char* failed,
+                         std::vector<std::string>& made, int& slot) {
+  const fs::path p = normal_path(path);
+  made = output_parents_make(path);
   output_dir_remove_stale(p.parent_path().string(), p.filename().string());
-  tmp_ = hidden_sibling(p, ".partial-").string();
-  fs::remove_all(tmp_, ec);
-  slot_ =
-      slot_claim(tmp_, "--out '" + dir_ + "'");  // before the directory exists: a signal then finds nothing to remove
-  if (!fs::create_directory(tmp_, ec) || ec) {
-    slot_release(slot_);
-    output_parents_remove(made_);
-    throw RuntimeError("--out '" + dir_ + "': cannot create directory: " + (ec ? ec.message() : "unknown error"));
+  const std::string dir = hidden_sibling(p, ".partial-").string();
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  slot = slot_claim(dir, what);
+  if (!fs::create_directory(dir, ec) || ec) {
+    slot_release(slot);
+    output_parents_remove(made);
+    throw RuntimeError(what + ": " + failed + ": " + (ec ? ec.message() : "unknown error"));
   }
+  return dir;
 }
 
-OutputDir::~OutputDir() {
-  if (!committed_) {
+// The end of a partial_make directory: removed with the parents it made unless committed.
+void partial_drop(const std::string& dir, const std::vector<std::string>& made, bool committed, int slot) {
+  if (!committed) {
     std::error_code ec;
-    fs::remove_all(tmp_, ec);
-    output_parents_remove(made_);
+    fs::remove_all(dir, ec);
+    output_parents_remove(made);
   }
-  slot_release(slot_);
+  slot_release(slot);
 }
+
+}  // namespace
+
+OutputDir::OutputDir(std::string dir, OutputKind kind) : dir_(std::move(dir)), kind_(kind) {
+  output_dir_check(dir_, kind_);
+  tmp_ = partial_make(dir_, "--out '" + dir_ + "'", "cannot create directory", made_, slot_);
+}
+
+OutputDir::~OutputDir() { partial_drop(tmp_, made_, committed_, slot_); }
 
 std::string OutputDir::file(const std::string& name) const { return (fs::path(tmp_) / name).string(); }
 
@@ -597,30 +613,11 @@ void OutputDir::commit() {
 OutputFile::OutputFile(std::string path, const FileFormat& f, std::string option)
     : path_(std::move(path)), option_(std::move(option)), format_(f) {
   output_file_check(path_, format_, option_);
-  const fs::path p = normal_path(path_);
-  made_ = output_parents_make(path_);
-  output_dir_remove_stale(p.parent_path().string(), p.filename().string());
-  dir_ = hidden_sibling(p, ".partial-").string();
-  tmp_ = (fs::path(dir_) / p.filename()).string();
-  std::error_code ec;
-  fs::remove_all(dir_, ec);
-  slot_ = slot_claim(dir_, option_ + " '" + path_ + "'");
-  if (!fs::create_directory(dir_, ec) || ec) {
-    slot_release(slot_);
-    output_parents_remove(made_);
-    throw RuntimeError(option_ + " '" + path_ +
-                       "': cannot create a file beside it: " + (ec ? ec.message() : "unknown error"));
-  }
+  dir_ = partial_make(path_, option_ + " '" + path_ + "'", "cannot create a file beside it", made_, slot_);
+  tmp_ = (fs::path(dir_) / normal_path(path_).filename()).string();
 }
 
-OutputFile::~OutputFile() {
-  if (!committed_) {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-    output_parents_remove(made_);
-  }
-  slot_release(slot_);
-}
+OutputFile::~OutputFile() { partial_drop(dir_, made_, committed_, slot_); }
 
 void OutputFile::commit() {
   try {
