@@ -35,14 +35,21 @@ for f in sweep.json runs.csv runs_timing.csv summary.json summary_timing.json ru
   [ -e "$tmp/a/$f" ] || fail "missing $f"
 done
 [ "$(wc -l <"$tmp/a/runs.csv")" -eq 5 ] || fail "runs.csv has $(wc -l <"$tmp/a/runs.csv") lines, want 5"
-grep -q '"git_revision"' "$tmp/a/summary_timing.json" && grep -q '"mujoco": "2.2.2"' "$tmp/a/summary_timing.json" ||
+grep -q '"git_revision"' "$tmp/a/summary_timing.json" && grep -q '"mujoco":"2.2.2"' "$tmp/a/summary_timing.json" ||
   fail "summary_timing.json lacks the machine context"
 grep -q '"context"' "$tmp/a/runs/0000.json" || fail "the run record lacks where it ran"
 # Timings in their own files: runs.csv holds what the runs computed only.
 ! head -1 "$tmp/a/runs.csv" | grep -qE '_wall|_cpu|variance|wall_s' || fail "runs.csv has clock columns: $(head -1 "$tmp/a/runs.csv")"
 head -1 "$tmp/a/runs.csv" | grep -q '^run,status,mode,seed,.*coverage.coverage' || fail "runs.csv header: $(head -1 "$tmp/a/runs.csv")"
 [ -z "$(find "$tmp/a" -name '.*' ! -name .sabench-run)" ] || fail "temporary files left: $(find "$tmp/a" -name '.*' ! -name .sabench-run)"
-ok "sweep of 4 runs with --jobs 2 writes runs/, runs.csv, summary.json"
+# One line a metric (summaries are the bulk of a reference): as many lines with a mean as metrics.
+/usr/bin/python3 -c '
+import json, sys
+p = sys.argv[1]
+n = sum(len(g["metrics"]) for g in json.load(open(p))["groups"])
+lines = sum("\"mean\":" in l for l in open(p))
+sys.exit(0 if n > 20 and lines == n else "%s: %d metrics on %d lines" % (p, n, lines))' "$tmp/a/summary.json" || fail "summary.json is not one line a metric"
+ok "sweep of 4 runs with --jobs 2 writes runs/, runs.csv, summary.json (one line a metric)"
 
 before=$(stat -c %Y "$tmp/a/runs/0000/metrics.json")
 out=$("$sabench" sweep "$tmp/tiny.toml" --out "$tmp/a" 2>&1)

@@ -200,6 +200,36 @@ nlohmann::json machine_contexts(const RunsTable& t) {
   return contexts;
 }
 
+
+// Indented JSON with every leaf (an object or array of scalars only, e.g. one metric's
+// {"mean", "n", ...}) on one line: summaries are the bulk of a reference, and one line a metric
+// keeps them small and their diffs readable.
+void json_dump_lines(const nlohmann::json& j, int depth, std::string& out) {
+  const bool leaf = j.is_primitive() ||
+                    std::none_of(j.begin(), j.end(), [](const nlohmann::json& v) { return v.is_structured(); });
+  if (leaf || j.empty()) {
+    out += j.dump();
+    return;
+  }
+  const std::string pad(depth + 1, ' ');
+  const bool object = j.is_object();
+  out += object ? "{\n" : "[\n";
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it != j.begin()) out += ",\n";
+    out += pad;
+    if (object) out += nlohmann::json(it.key()).dump() + ": ";
+    json_dump_lines(*it, depth + 1, out);
+  }
+  out += '\n';
+  out.append(depth, ' ');
+  out += object ? '}' : ']';
+}
+
+std::string json_dump_lines(const nlohmann::json& j) {
+  std::string out;
+  json_dump_lines(j, 0, out);
+  return out;
+}
 }  // namespace
 
 void sweep_results_write(const std::string& dir) {
@@ -228,11 +258,11 @@ void sweep_results_write(const std::string& dir) {
   const Groups groups = run_groups(t);
   nlohmann::json summary = identity;
   summary["groups"] = group_stats(groups, t.value_cols);
-  write_text_atomic(dir + "/summary.json", summary.dump(1) + "\n");  // indent 1: summaries are the bulk of a reference
+  write_text_atomic(dir + "/summary.json", json_dump_lines(summary) + "\n");
   nlohmann::json timing = identity;
   timing["contexts"] = machine_contexts(t);
   timing["groups"] = group_stats(groups, t.timing_cols);
-  write_text_atomic(dir + "/summary_timing.json", timing.dump(1) + "\n");
+  write_text_atomic(dir + "/summary_timing.json", json_dump_lines(timing) + "\n");
 }
 
 }  // namespace sa
