@@ -175,7 +175,8 @@ std::string one_obstacle_scene() {
 
 // m_A: positive where the assistance keeps the tool off the obstacle (the cost form in input
 // modulation, the rows in the constraint mode), 0 in direct control, measured the same way; the
-// capture radius R_c is what blending pulls the tool towards the object, 0 in direct control.
+// capture radius R_c is what blending and hindsight pull the tool towards the object, 0 in direct
+// control, and they keep no margin (m_A = 0).
 TEST(Operator, AssistanceMeasuredFromTheRobot) {
   const std::string scene = one_obstacle_scene();
   const auto probe = [&](const std::string& mode, const std::vector<std::string>& more) {
@@ -196,6 +197,11 @@ TEST(Operator, AssistanceMeasuredFromTheRobot) {
   EXPECT_GT(con.margin, 0.008);  // d_safe 1 cm, kept as a constraint
   const AssistanceMeasure blend = probe("blending", {"blending.arbitration=\"aggressive\""});
   EXPECT_GT(blend.capture, 0.01);
+  // The goal-directed methods pull towards the object and keep no margin: the operator keeps its own.
+  EXPECT_EQ(blend.margin, 0.0);
+  const AssistanceMeasure hind = probe("hindsight", {});
+  EXPECT_EQ(hind.margin, 0.0);
+  EXPECT_GT(hind.capture, 0.01);
 }
 
 // A quiet operator (no perception or motor noise, no dead zone) whose stick is its velocity / v_max.
@@ -286,7 +292,8 @@ TEST(Operator, RouteClimbsOverTheTallestSolidUnderThePath) {
 // The margin rule: towards the nearest solid no faster than it can stop within c - m_req after
 // its reaction (delay + latency + a cycle); inside its margin it backs away; m_req = (1 - rho)
 // gamma k sigma: told that nothing assists, rho = 0 and it keeps all of k sigma; relying on an
-// assistance it keeps less.
+// assistance that was seen to keep the tool clear (m_A > 0) it keeps less, on one that keeps none
+// (m_A = 0: blending, hindsight) all of it, however much it relies on it.
 TEST(Operator, MarginRuleBoundsTheSpeedTowardsASolid) {
   ModelFixture f;
   OperatorParams p = quiet_params();
@@ -295,10 +302,10 @@ TEST(Operator, MarginRuleBoundsTheSpeedTowardsASolid) {
   for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
   f.view.tcp = obj + Vec3(0, -0.3, 0.14);  // level with the approach point, 30 cm away
   f.view.clearance_n = Vec3(0, -1, 0);     // a solid ahead, on the way
-  const auto velocity = [&](double clearance, bool told, double rho_0) {
+  const auto velocity = [&](double clearance, bool told, double rho_0, double m_A = 0.01) {
     OperatorParams q = p;
     q.rho_0 = rho_0;
-    OperatorModel m(q, f.scene, {0}, dt, 1, AssistanceMeasure{}, Vec3(-1, 0, 0), 0, {}, told);
+    OperatorModel m(q, f.scene, {0}, dt, 1, AssistanceMeasure{m_A, 0}, Vec3(-1, 0, 0), 0, {}, told);
     f.view.clearance = clearance;
     OperatorCommand c;
     for (int i = 0; i < 40; ++i) c = m.step(f.view);  // past the delay line
@@ -316,6 +323,9 @@ TEST(Operator, MarginRuleBoundsTheSpeedTowardsASolid) {
   const auto [v_rel, m_rel] = velocity(0.02, true, 0.5);  // relying half: half the margin
   EXPECT_DOUBLE_EQ(m_rel, 0.5 * 2 * 0.01);
   EXPECT_NEAR(v_rel.y(), 0.01 / react, 1e-9);
+  const auto [v_goal, m_goal] = velocity(0.03, true, 0.5, 0.0);  // relying on one that keeps no margin
+  EXPECT_DOUBLE_EQ(m_goal, 2 * 0.01);
+  EXPECT_NEAR(v_goal.y(), 0.01 / react, 1e-9);
 }
 
 // A grasp seen askew after lifting (the held object's offset from the gripper's axis beyond

@@ -219,7 +219,7 @@ Vec3 OperatorModel::route_to(const OperatorView& v, const Vec3& tcp, const Vec3&
     so.r = o.half.head<2>().norm();
     so.top = p.z() + o.half.z();
   }
-  const double m = (1 - rho_) * gamma_ * p_.k_margin * sigma_perc(Vec3::UnitZ());
+  const double m = (1 - delegated()) * gamma_ * p_.k_margin * sigma_perc(Vec3::UnitZ());
   const double pass = route_top(seen_, a, b, route_.side + m) + m + depth;
   if (!(pass > goal.z())) return goal;
   const double z = pass + 0.5 * p_.tol_coarse;
@@ -343,7 +343,7 @@ double OperatorModel::perceive(const OperatorView& view) {
   const double sigma = sigma_perc(view.clearance_n);
   trust(view, c_perc_, sigma);
   if (view.collision) gamma_ += p_.eta_margin * (p_.margin_gain_max - gamma_);  // it learns from the stop
-  m_req_ = (1 - rho_) * gamma_ * p_.k_margin * sigma;
+  m_req_ = (1 - delegated()) * gamma_ * p_.k_margin * sigma;
   return c_perc_ - m_req_;  // half the tunnel
 }
 

@@ -34,7 +34,8 @@
 //     lets it stop within c - m_req after its reaction, v (delay + latency + dt) <= c - m_req
 //     (the robot stops within a cycle of the released stick); inside its margin it backs off.
 //     The margin m_req = (1 - rho) gamma k_margin sigma_perc: it delegates its margin as it
-//     relies on the assistance (none kept at full reliance; assumed, swept), and gamma, 1 at the
+//     relies on an assistance that keeps the tool clear (m_A > 0; with m_A = 0 it keeps all of it,
+//     whatever rho; none kept at full reliance; assumed, swept), and gamma, 1 at the
 //     start, rises after every collision, gamma <- gamma + eta_margin (margin_gain_max - gamma).
 //     A route: going over to an object or to the bin, it carries the tool (and what it holds)
 //     over the tallest solid it perceives under the straight path (within the gripper's reach to
@@ -217,6 +218,10 @@ class OperatorModel {
   OperatorCommand send(const Motion& m);
   // What the capture of the assistance is worth to the alignment, as the operator relies on it.
   double capture() const { return rho_ * a_.capture; }
+  // The share of its margin it leaves to the assistance: its reliance, if the assistance was seen
+  // to keep the tool clear of an obstacle (m_A > 0); one that keeps none (m_A = 0, a goal-directed
+  // pull) it relies on for the alignment only.
+  double delegated() const { return a_.margin > 0 ? rho_ : 0.0; }
   Vec3 bias(double lateral, double depth);
   Vec3 perceived_object(const OperatorView& v, int k);
   double sigma_perc(const Vec3& n) const;
