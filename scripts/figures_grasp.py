@@ -116,7 +116,7 @@ def losses(rep, by, modes, where):
             "control's; of the method's, how many came while the operator went for an object the top predicted goal "
             "was not, and how many in a cycle whose position command the method's assistance changed (g_A non-zero); "
             "the operator's reliance on the assistance at the end of a trial (mean; it keeps (1 - rho) of its own "
-            "margin, docs/grasping.md) and the margin it kept near solids in transport (median whole-arm clearance, "
+            "margin where the probe saw the assistance keep one, m_A > 0, all of it otherwise, docs/grasping.md) and the margin it kept near solids in transport (median whole-arm clearance, "
             "mm), the method's and direct control's.", "",
             "| profile | method | completed (direct) | obstacle + table contacts a trial (direct) | more by | where: method "
             "| where: direct | top goal wrong / assistance acting | rho at the end | margin kept (direct) |",
