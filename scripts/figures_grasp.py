@@ -107,7 +107,8 @@ def losses(rep, by, modes, where):
                 f"{w or 'not in these results'} | {wd or 'not in these results'} | "
                 + (f"{onsets_total(r, 'goal_wrong')} / {onsets_total(r, 'assisted')} of {total}" if w else "-")
                 + f" | {fmt(num(r, 'reliance_final.mean'), digits=2)} | "
-                f"{fmt(1e3 * num(r, 'margin_kept_m.mean'))} ({fmt(1e3 * num(d, 'margin_kept_m.mean'))}) |")
+                f"{fmt(1e3 * num(r, 'margin_kept_m.mean'))} ({fmt(1e3 * num(d, 'margin_kept_m.mean'))}) | "
+                f"{fmt(100 * num(r, 'step_lengthened_cycles_fraction.mean'))} |")
     if not rows:
         return
     rep.add(f"Where a method has more obstacle and table contacts a trial than direct control, or completes fewer "
@@ -116,11 +117,15 @@ def losses(rep, by, modes, where):
             "control's; of the method's, how many came while the operator went for an object the top predicted goal "
             "was not, and how many in a cycle whose position command the method's assistance changed (g_A non-zero); "
             "the operator's reliance on the assistance at the end of a trial (mean; it keeps (1 - rho) of its own "
-            "margin where the probe saw the assistance keep one, m_A > 0, all of it otherwise, docs/grasping.md) and the margin it kept near solids in transport (median whole-arm clearance, "
-            "mm), the method's and direct control's.", "",
+            "margin where the probe saw the assistance keep one, m_A > 0, all of it otherwise, docs/grasping.md) and the margin it kept near solids in "
+            "transport (median whole-arm clearance, mm), the method's and direct control's; and in what share of the "
+            "operator's moving cycles the method's assistance made the position step over 10 % longer than the "
+            "operator's own (%): the robot then moves faster than the operator commands, and an operator bounded by "
+            "its reaction closes late.", "",
             "| profile | method | completed (direct) | obstacle + table contacts a trial (direct) | more by | where: method "
-            "| where: direct | top goal wrong / assistance acting | rho at the end | margin kept (direct) |",
-            "|---|---|---|---|---|---|---|---|---|---|", *rows, "")
+            "| where: direct | top goal wrong / assistance acting | rho at the end | margin kept (direct) "
+            "| step lengthened |",
+            "|---|---|---|---|---|---|---|---|---|---|---|", *rows, "")
 
 
 def operator_alone(rep, direct, where):

@@ -573,6 +573,22 @@ TEST(GraspMetrics, ContactsByPhaseAddUpToTheTally) {
   }
 }
 
+// step_lengthened_cycles_fraction: hindsight adds its pull to the operator's stick, so the robot
+// moves faster than commanded in a share of the cycles; direct control never does.
+TEST(GraspMetrics, StepLengthenedWhereTheAssistanceAddsToTheStick) {
+  const auto lengthened = [](const char* mode) {
+    Config c;
+    for (const char* set : {"task.objects=1", "render.enabled=false"}) c.set(set);
+    c.set(std::string("mode=\"") + mode + "\"");
+    Settings s = experiment_settings("grasp", c);
+    const auto g = grasp_setup(s);
+    GraspTrial t(*g, s, 1);
+    return t.run(1, 1).operation["step_lengthened_cycles_fraction"].get<double>();
+  };
+  EXPECT_EQ(lengthened("direct"), 0.0);
+  EXPECT_GT(lengthened("hindsight"), 0.05);
+}
+
 TEST(GraspScene, AnObjectOnAPileInTheBinIsPlaced) {
   ModelPtr m = scene_load("grasp");
   const GraspScene s = grasp_scene_make(m.get());

@@ -190,6 +190,17 @@ void operator_summary(const Recorder& rec, double dt, double v_max, double waits
   double path = 0;
   const std::vector<CycleRow>& rows = rec.rows();
   for (std::size_t i = 1; i < rows.size(); ++i) path += (rows[i].phi - rows[i - 1].phi).norm();
+  // Where the assistance made the position step longer than the operator's own (|u_t| against
+  // |u_t - g_A|): a method that adds its pull to the operator's full stick moves faster than the
+  // operator commands, and a reaction-bounded operator is then late (docs/baselines.md).
+  std::size_t moving = 0, lengthened = 0;
+  for (const CycleRow& r : rows) {
+    const double own = (r.u - r.g_A).norm();  // u and g_A are this cycle's displacements
+    if (own < 0.1 * v_max * dt) continue;
+    ++moving;
+    lengthened += r.u.norm() > 1.1 * own;
+  }
+  out["step_lengthened_cycles_fraction"] = moving ? static_cast<double>(lengthened) / static_cast<double>(moving) : 0.0;
   const double floor = path / v_max + waits;
   out["floor_time_s"] = floor;
   out["floor_speedup"] = floor > 0 ? time / floor : 0.0;
