@@ -26,16 +26,20 @@ struct ExperimentArgs {
 };
 
 void run_experiment(const ExperimentDef& def, const ExperimentArgs& a) {
-  // The flags are shorthands for config keys; they win over the config file and --set.
+  // The flags are shorthands for config keys; they win over the config file (a --set of the same key
+  // with another value is refused).
   RunOptions o = a.run;
   if (!a.check && o.out.empty()) throw CLI::RequiredError("--out");
-  if (!a.mode.empty()) o.sets.push_back("mode=\"" + a.mode + "\"");
-  if (a.trials > 0) o.sets.push_back("run.trials=" + std::to_string(a.trials));
+  const std::size_t given = o.sets.size();
+  if (!a.mode.empty()) shorthand_set(o, given, "--mode " + a.mode, "mode=" + value_text(a.mode));
+  if (a.trials > 0)
+    shorthand_set(o, given, "--trials " + std::to_string(a.trials), "run.trials=" + std::to_string(a.trials));
   for (const ExperimentFlag& f : def.flags) {
     const auto it = a.flags.find(f.flag);
     if (it == a.flags.end() || it->second.empty()) continue;
-    o.sets.insert(o.sets.end(), f.also.begin(), f.also.end());
-    o.sets.push_back(std::string(f.key) + "=" + value_text(it->second));
+    const std::string flag = std::string(f.flag) + " " + it->second;
+    for (const std::string& also : f.also) shorthand_set(o, given, flag, also);
+    shorthand_set(o, given, flag, std::string(f.key) + "=" + value_text(it->second));
   }
   Settings s = experiment_settings(def.name, load_config(o));
   const ExperimentResult r = [&] {
@@ -46,7 +50,10 @@ void run_experiment(const ExperimentDef& def, const ExperimentArgs& a) {
     }
   }();
   if (a.check) {
-    if (!o.out.empty()) output_dir_check(o.out);
+    if (!o.out.empty()) {
+      output_dir_check(o.out);
+      output_writable_check(o.out, "--out", /*file=*/false);  // the file system takes it (not /proc, not read-only)
+    }
     std::cout << def.name << " --check: the configuration is valid (" << std::get<std::string>(*s.get("mode")) << ")\n";
     return;
   }

@@ -33,12 +33,15 @@ void render_keys(KeyVisitor& v, RenderParams& p) {
 }
 
 void run_render(const RenderArgs& a) {
-  // The flags are shorthands for the keys; they win over the config file and --set.
+  // The flags are shorthands for the keys; they win over the config file (a --set of the same key
+  // with another value is refused).
   RunOptions o = a.run;
-  if (!a.scene.empty()) o.sets.push_back("scene=" + value_text(a.scene));
-  if (!a.camera.empty()) o.sets.push_back("render.camera=" + value_text(a.camera));
-  if (a.width) o.sets.push_back("render.width=" + std::to_string(a.width));
-  if (a.height) o.sets.push_back("render.height=" + std::to_string(a.height));
+  const std::size_t given = o.sets.size();
+  if (!a.scene.empty()) shorthand_set(o, given, "--scene " + a.scene, "scene=" + value_text(a.scene));
+  if (!a.camera.empty()) shorthand_set(o, given, "--camera " + a.camera, "render.camera=" + value_text(a.camera));
+  if (a.width) shorthand_set(o, given, "--width " + std::to_string(a.width), "render.width=" + std::to_string(a.width));
+  if (a.height)
+    shorthand_set(o, given, "--height " + std::to_string(a.height), "render.height=" + std::to_string(a.height));
   Schema schema;
   schema.add([](KeyVisitor& v) {
     RenderParams p;

@@ -102,6 +102,22 @@ Config load_config(const RunOptions& o) {
   return c;
 }
 
+void shorthand_set(RunOptions& o, std::size_t given, const std::string& flag, const std::string& assignment) {
+  Config mine, theirs;
+  try {
+    for (std::size_t i = 0; i < given; ++i) mine.set(o.sets[i]);
+  } catch (const InputError&) {  // load_config reports it
+  }
+  theirs.set(assignment);
+  for (const auto& [key, e] : theirs.entries()) {
+    const auto it = mine.entries().find(key);
+    if (it != mine.entries().end() && it->second.value != e.value)
+      throw InputError(text_cut(flag) + " and " + it->second.origin + " give the key '" + key +
+                       "' two values: give it once");
+  }
+  o.sets.push_back(assignment);
+}
+
 CLI::Validator path_arg(bool output) {
   return CLI::Validator(
       [output](std::string& s) -> std::string {

@@ -77,6 +77,8 @@ EpisodeVideo::EpisodeVideo(const std::string& out_dir, const std::string& path, 
   else if (std::filesystem::path(in).extension() != kMp4Format.ext)
     throw InputError("--video '" + path + "': expected a file name ending in .mp4 (sabench writes an MP4 video there)");
   ffmpeg_check("--video '" + path + "'");
+  // What --check must know too: the file system takes the file (not under /proc, not read-only).
+  if (video_inside(out_dir, path).empty()) output_writable_check(path, "--video", /*file=*/true);
 }
 
 EpisodeVideo::EpisodeVideo(const OutputDir& out, const std::string& path, OffscreenRenderer* renderer,

@@ -137,7 +137,7 @@ class ExperimentJob {
 };
 
 // A command-line shorthand: --flag VALUE sets `key` to VALUE (and the assignments in `also`); it
-// wins over the config file and --set.
+// wins over the config file, and a --set giving one of those keys another value is refused.
 struct ExperimentFlag {
   const char* flag;  // "--log"
   const char* help;

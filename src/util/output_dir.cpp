@@ -554,6 +554,14 @@ void partial_drop(const std::string& dir, const std::vector<std::string>& made, 
 
 }  // namespace
 
+void output_writable_check(const std::string& path, const std::string& option, bool file) {
+  std::vector<std::string> made;
+  int slot = -1;
+  const std::string dir = partial_make(path, option + " '" + path + "'",
+                                       file ? "cannot create a file beside it" : "cannot create directory", made, slot);
+  partial_drop(dir, made, /*committed=*/false, slot);
+}
+
 OutputDir::OutputDir(std::string dir, OutputKind kind) : dir_(std::move(dir)), kind_(kind) {
   output_dir_check(dir_, kind_);
   tmp_ = partial_make(dir_, "--out '" + dir_ + "'", "cannot create directory", made_, slot_);

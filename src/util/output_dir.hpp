@@ -144,6 +144,12 @@ class OutputFile {
   int slot_ = -1;
 };
 
+// What --check runs for an output path that passed its checks: makes and removes again the hidden
+// directory (and the missing parents) an OutputDir (file false) or OutputFile (file true) of path
+// makes first, so a path the file system refuses (under /proc or /sys, a read-only mount, no
+// permission) fails --check with the run's RuntimeError. Nothing is left.
+void output_writable_check(const std::string& path, const std::string& option, bool file);
+
 // Creates the missing parent directories of an output path; returns those it made, deepest first.
 // RuntimeError naming --out if that fails (leaving none of them).
 std::vector<std::string> output_parents_make(const std::string& path);
