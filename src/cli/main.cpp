@@ -13,6 +13,7 @@
 #include "util/build_info.hpp"
 #include "util/error.hpp"
 #include "util/keys.hpp"
+#include "util/output_dir.hpp"
 
 namespace {
 
@@ -22,6 +23,8 @@ void mujoco_error(const char* msg) { throw sa::RuntimeError(std::string("MuJoCo:
 // The longest error line printed: every message names its key or file within it; this only keeps a
 // message that echoes a huge input readable.
 constexpr std::size_t kErrorMax = 2000;
+// An error's text as printed: hidden partial paths as the user's (util/output_dir.hpp), then cut.
+std::string shown(const char* what) { return sa::text_cut(sa::output_paths_shown(what), kErrorMax); }
 
 void mujoco_warning(const char* msg) { std::fprintf(stderr, "sabench: MuJoCo warning: %s\n", msg); }
 
@@ -55,14 +58,14 @@ int main(int argc, char** argv) try {
     if (e.get_exit_code() == 0) {
       code = app.exit(e);
     } else {
-      std::fprintf(stderr, "sabench: error: %s (see --help)\n", sa::text_cut(e.what(), kErrorMax).c_str());
+      std::fprintf(stderr, "sabench: error: %s (see --help)\n", shown(e.what()).c_str());
       code = sa::kExitUsage;
     }
   } catch (const sa::InputError& e) {
-    std::fprintf(stderr, "sabench: error: %s\n", sa::text_cut(e.what(), kErrorMax).c_str());
+    std::fprintf(stderr, "sabench: error: %s\n", shown(e.what()).c_str());
     code = sa::kExitUsage;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "sabench: error: %s\n", sa::text_cut(e.what(), kErrorMax).c_str());
+    std::fprintf(stderr, "sabench: error: %s\n", shown(e.what()).c_str());
     code = sa::kExitRuntime;
   }
   // What the user asked to see did not arrive (e.g. > /dev/full): a failure, not a success.

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -642,6 +643,23 @@ void OutputFile::commit() {
     if (slot_ >= 0) g_slots[slot_].state.store(kCommitted);  // nothing left to remove
   }
   fs::remove_all(dir_, ec);
+}
+
+std::string output_paths_shown(const std::string& text) {
+  static constexpr std::string_view kTag = ".partial-";
+  std::string shown;
+  std::size_t i = 0;
+  for (std::size_t p = text.find(kTag); p != std::string::npos; p = text.find(kTag, p + kTag.size())) {
+    const std::size_t slash = text.rfind('/', p), digits = p + kTag.size();
+    std::size_t end = digits;
+    while (end < text.size() && std::isdigit(static_cast<unsigned char>(text[end]))) ++end;
+    if (slash == std::string::npos || slash < i || slash + 2 > p || text[slash + 1] != '.' || end == digits) continue;
+    const std::string name = text.substr(slash + 2, p - slash - 2);  // .NAME.partial-PID
+    shown.append(text, i, slash + 1 - i).append(name);
+    i = end;
+    if (text.compare(i, name.size() + 1, "/" + name) == 0) i += name.size() + 1;  // OutputFile's NAME inside
+  }
+  return shown.append(text, i);
 }
 
 void write_text(const std::string& path, const std::string& text) {

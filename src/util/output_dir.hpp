@@ -167,6 +167,11 @@ std::string path_kind(const std::string& path, bool follow = false);
 // every NAME in parent (a sweep's runs/), else only NAME's. Live processes' siblings are kept.
 void output_dir_remove_stale(const std::string& parent, const std::string& name = "");
 
+// A message with every hidden partial path (".NAME.partial-PID/FILE" of an OutputDir, the file
+// ".NAME.partial-PID/NAME" of an OutputFile) shown as the path the user gave ("NAME/FILE",
+// "NAME"): what main prints (a failed write names the file, never sabench's hidden sibling).
+std::string output_paths_shown(const std::string& text);
+
 // Writes text to path, throwing RuntimeError naming the path (and the system's reason) when it
 // cannot be written.
 void write_text(const std::string& path, const std::string& text);

@@ -31,12 +31,16 @@ void png_write(const std::string& path, const Image& img) {
   png.width = static_cast<png_uint_32>(img.width);
   png.height = static_cast<png_uint_32>(img.height);
   png.format = PNG_FORMAT_RGB;
+  errno = 0;
   const bool written = png_image_write_to_stdio(&png, f, 0, img.rgb.data(), 0, nullptr) != 0;
+  const int write_errno = errno;  // fwrite's reason (ENOSPC, EFBIG), if the system set one
   const std::string png_msg = png.message;
   png_image_free(&png);
   const bool closed = std::fclose(f) == 0;
   if (!written || !closed) {
-    const std::string why = !written ? "libpng: " + png_msg : std::string(std::strerror(errno));
+    const std::string why =
+        !written ? "libpng: " + png_msg + (write_errno ? ": " + std::string(std::strerror(write_errno)) : "")
+                 : std::string(std::strerror(errno));
     std::remove(tmp.c_str());
     fail(why);
   }
