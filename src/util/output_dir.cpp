@@ -500,8 +500,8 @@ void output_file_check(const std::string& path, const FileFormat& f, const std::
     throw InputError(what + " exists and is not a file sabench wrote (not " + f.name + "): give another path");
 }
 
-std::vector<std::string> output_parents_make(const std::string& path) {
-  const std::string what = "--out '" + path + "'";
+std::vector<std::string> output_parents_make(const std::string& path, const std::string& option) {
+  const std::string what = option + " '" + path + "'";
   const fs::path parent = normal_path(path).parent_path();
   std::vector<std::string> made;
   for (fs::path a = parent; status_of(a, true, what).type() == fs::file_type::not_found; a = a.parent_path())
@@ -525,11 +525,12 @@ namespace {
 // The hidden .NAME.partial-PID sibling of path that an OutputDir or OutputFile writes into: the
 // missing parents made (into made), stale partials of earlier runs removed, the signal handler's
 // slot claimed before the directory exists (a signal then finds nothing to remove). Throws
-// RuntimeError "WHAT: FAILED: ..." with everything undone.
-std::string partial_make(const std::string& path, const std::string& what, const char* failed,
+// RuntimeError "OPTION 'PATH': FAILED: ..." with everything undone.
+std::string partial_make(const std::string& path, const std::string& option, const char* failed,
                          std::vector<std::string>& made, int& slot) {
   const fs::path p = normal_path(path);
-  made = output_parents_make(path);
+  const std::string what = option + " '" + path + "'";
+  made = output_parents_make(path, option);
   output_dir_remove_stale(p.parent_path().string(), p.filename().string());
   const std::string dir = hidden_sibling(p, ".partial-").string();
   std::error_code ec;
@@ -558,14 +559,15 @@ void partial_drop(const std::string& dir, const std::vector<std::string>& made, 
 void output_writable_check(const std::string& path, const std::string& option, bool file) {
   std::vector<std::string> made;
   int slot = -1;
-  const std::string dir = partial_make(path, option + " '" + path + "'",
-                                       file ? "cannot create a file beside it" : "cannot create directory", made, slot);
+  const std::string dir =
+      partial_make(path, option, file ? "cannot create a file beside it" : "cannot create directory", made, slot);
   partial_drop(dir, made, /*committed=*/false, slot);
 }
 
 OutputDir::OutputDir(std::string dir, OutputKind kind) : dir_(std::move(dir)), kind_(kind) {
   output_dir_check(dir_, kind_);
-  tmp_ = partial_make(dir_, "--out '" + dir_ + "'", "cannot create directory", made_, slot_);
+  tmp_ = partial_make(dir_, kind_ == OutputKind::Reference ? "the reference" : "--out", "cannot create directory",
+                      made_, slot_);
 }
 
 OutputDir::~OutputDir() { partial_drop(tmp_, made_, committed_, slot_); }
@@ -622,7 +624,7 @@ void OutputDir::commit() {
 OutputFile::OutputFile(std::string path, const FileFormat& f, std::string option)
     : path_(std::move(path)), option_(std::move(option)), format_(f) {
   output_file_check(path_, format_, option_);
-  dir_ = partial_make(path_, option_ + " '" + path_ + "'", "cannot create a file beside it", made_, slot_);
+  dir_ = partial_make(path_, option_, "cannot create a file beside it", made_, slot_);
   tmp_ = (fs::path(dir_) / normal_path(path_).filename()).string();
 }
 

@@ -151,8 +151,8 @@ class OutputFile {
 void output_writable_check(const std::string& path, const std::string& option, bool file);
 
 // Creates the missing parent directories of an output path; returns those it made, deepest first.
-// RuntimeError naming --out if that fails (leaving none of them).
-std::vector<std::string> output_parents_make(const std::string& path);
+// RuntimeError naming the option ("--out", "--video") if that fails (leaving none of them).
+std::vector<std::string> output_parents_make(const std::string& path, const std::string& option = "--out");
 // Removes what output_parents_make made, each only while empty: a failed run leaves nothing.
 void output_parents_remove(const std::vector<std::string>& made);
 
