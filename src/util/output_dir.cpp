@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -409,12 +410,29 @@ std::string sweep_holding(const std::string& path) {
   return "";
 }
 
+namespace {
+
+// Whether a sweep (or merge) holds the lock of directory dir (harness/sweep_dir.cpp lock_dir).
+bool sweep_locked(const std::string& dir) {
+  const int fd = open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool locked = flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  close(fd);
+  return locked;
+}
+
+}  // namespace
+
 void output_refuse_sweep(const std::string& path, const std::string& what) {
   const std::string sweep = sweep_holding(path);
   if (sweep.empty()) return;
   const char* run = std::getenv(kSweepRunEnv);
-  // The run the sweep started into this directory, and what it writes inside its own --out.
-  if (run && *run && (path_real(path) == run || !path_inside(run, path).empty())) return;
+  // The run the sweep started into this directory, and what it writes inside its own --out: only a
+  // run of this sweep's runs/ while the sweep runs (it holds the directory's lock), so the variable
+  // set by hand (or to "/") opens nothing.
+  if (run && *run && (path_real(path) == run || !path_inside(run, path).empty()) &&
+      fs::path(run).parent_path() == fs::path(sweep) / "runs" && sweep_locked(sweep))
+    return;
   throw InputError(what + " is inside the sweep '" + sweep +
                    "': its runs are written by sabench sweep alone (rerun or resume the sweep with its --out '" +
                    sweep + "'); give a path outside it");
