@@ -7,6 +7,7 @@
 #include "episode/experiment.hpp"
 #include "util/build_info.hpp"
 #include "util/error.hpp"
+#include "util/output_dir.hpp"
 
 namespace sa::py {
 
@@ -24,7 +25,13 @@ pyb::tuple run(const std::string& name, const pyb::dict& config, std::uint64_t s
   view.progress = progress;
   view.trial_lines = progress;  // quiet unless asked: the trial lines are the command line's
   view.on_trial = [&](int, const ExperimentTrial& t) { records.push_back(t.recorder().csv()); };
-  const ExperimentResult r = experiment_run(name, s, seed, out_dir, false, view);
+  const ExperimentResult r = [&] {
+    try {
+      return experiment_run(name, s, seed, out_dir, false, view);
+    } catch (const RuntimeError& e) {  // named as the command line names it: no hidden partial path
+      throw RuntimeError(output_paths_shown(e.what()));
+    }
+  }();
   return pyb::make_tuple(r.metrics.dump(), records, r.failure);
 }
 

@@ -164,7 +164,8 @@ CommandLog command_log_read(const std::string& path) {
   }
   if (!header)
     throw InputError("command log " + text_cut(path, 400) + ":" + std::to_string(no) +
-                     ": empty file: expected the header 't,vx,vy,vz,grip' and rows");
+                     (no == 0 ? ": empty file" : ": only comments or blank lines") +
+                     ": expected the header 't,vx,vy,vz,grip' and rows");
   if (rows.empty())
     throw InputError("command log " + text_cut(path, 400) + ":" + std::to_string(no) +
                      ": no rows after the header: expected at least one t,vx,vy,vz,grip row");
