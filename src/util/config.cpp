@@ -175,6 +175,11 @@ int toml_unsafe_line(const std::string& s, std::string* why) {
 }
 
 void toml_refuse_unsafe(const std::string& text, const std::string& path) {
+  // UTF-16 (a Windows editor's "Unicode"): its byte-order mark, or a NUL byte in the first line's ASCII.
+  if (text.rfind("\xFF\xFE", 0) == 0 || text.rfind("\xFE\xFF", 0) == 0 || text.find('\0') < text.find('\n'))
+    throw InputError(path +
+                     ":1: the file is UTF-16 or binary (a byte-order mark FF FE or FE FF, or a NUL byte): "
+                     "expected a TOML file in UTF-8");
   std::string why;  // set through the pointer when the document is too deep (cppcheck does not follow it)
   const int line = toml_unsafe_line(text, &why);
   if (line == 0) return;
