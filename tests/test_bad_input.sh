@@ -35,7 +35,7 @@ expect 2 "$tmp/reps0.toml:2: key 'run.trials'" "value 0" ">= 1" -- "${spray[@]}"
 expect 2 "$tmp/bool.toml:2: key 'render.enabled'" "expected true or false, got string \"yes\"" -- "$sabench" spray --config "$tmp/bool.toml" --out "$out"
 expect 2 "$tmp/string.toml:1: key 'scene'" "expected a string, got integer 3" -- "$sabench" spray --config "$tmp/string.toml" --out "$out"
 expect 2 "$tmp/array.toml:2: key 'task.omega'" "expected an array of 3 numbers, each a non-negative number, got integer 1" -- "${spray[@]}" --config "$tmp/array.toml" --out "$out"
-expect 2 "$tmp/binary.toml:1: TOML syntax error" -- "${spray[@]}" --config "$tmp/binary.toml" --out "$out"
+expect 2 "$tmp/binary.toml:1: the file is UTF-16 or binary" -- "${spray[@]}" --config "$tmp/binary.toml" --out "$out"
 expect 2 "--config: File does not exist: $tmp/none.toml" -- "${spray[@]}" --config "$tmp/none.toml" --out "$out"
 
 echo "--- --set strings and flags"

@@ -494,4 +494,43 @@ holds 0 "$w" "" -- "$sabench" sweep "$tiny" --out "$tmp/sw"
 cases=$((cases + 1))
 [ -s "$tmp/sw/runs/0001/metrics.json" ] && echo "ok: a resumed sweep writes its own run" || fail "the resumed sweep did not rerun run 0001"
 
+echo "--- 14. fifth round (issue 19): one value per key, --check as the run, messages name the user's paths"
+# A flag and a --set of its key: refused when they disagree (both spellings named), accepted when they agree.
+holds 2 "$w" "" "--mode modulation and --set mode=direct give the key 'mode' two values: give it once" -- \
+  "${spray[@]}" --set mode=direct --mode modulation --out "$w/x"
+holds 0 "$w" "" -- "${spray[@]}" --check --set mode=direct --mode direct
+holds 2 "$w" "" "--trials 3 and --set run.trials=2 give the key 'run.trials' two values" -- "${spray[@]}" --check --set run.trials=2 --trials 3
+holds 0 "$w" "" -- "${spray[@]}" --check --set run.trials=3 --trials 3
+holds 2 "$w" "" "--log $tmp/log.csv and --set operator.source=gamepad give the key 'operator.source' two values" -- \
+  "$sabench" grasp --check --set operator.source=gamepad --log "$tmp/log.csv"
+holds 2 "$w" "" "--log $tmp/log.csv and --set operator.log=other.csv give the key 'operator.log' two values" -- \
+  "$sabench" grasp --check --set operator.log=other.csv --log "$tmp/log.csv"
+holds 2 "$w" "" "--width 64 and --set render.width=32 give the key 'render.width' two values" -- \
+  "$sabench" render --scene spray --set render.width=32 --width 64 --height 24 --out "$w/x.png"
+holds 0 "$w" x.png -- "$sabench" render --scene spray --set render.width=32 --width 32 --height 24 --out "$w/x.png"
+# --check tests what the run needs of the file system: the hidden directory it makes first (made and removed).
+holds 1 "$w" "" "--video '/proc/v.mp4': cannot create a file beside it: No such file or directory" -- "${spray[@]}" --check --video /proc/v.mp4
+holds 1 "$w" "" "--out '/proc/x': cannot create directory" -- "${spray[@]}" --check --out /proc/x
+holds 1 "$w" "" "--out '/sys/x': cannot create directory" -- "$sabench" grasp --check --out /sys/x
+holds 0 "$w" "" -- "${spray[@]}" --check --out "$w/new/run" --video "$w/new/v.mp4"
+[ -e "$w/new" ] && fail "--check left '$w/new'"
+# Messages: a path that cannot be made is named by its own option; a failed write by the user's path
+# (never the hidden partial one) and the system's reason.
+holds 1 "$w" "" "--video '/proc/a/v.mp4': cannot create directory" -- "${spray[@]}" --check --video /proc/a/v.mp4
+holds 1 "$w" "" "--report '/proc/a/x.md': cannot create directory" -- "$sabench" compare "$tmp/F" "$R" --report /proc/a/x.md
+holds 1 "$w" "" "cannot write PNG '$w/big.png': libpng: Write Error: File too large" -- \
+  bash -c 'trap "" XFSZ; ulimit -f 4; exec "$@"' - "$sabench" render --scene spray --width 320 --height 240 --out "$w/big.png"
+holds 1 "$w" "" "cannot write '$w/g/trial_1.csv': File too large" -- \
+  bash -c 'trap "" XFSZ; ulimit -f 4; exec "$@"' - "$sabench" grasp --set task.objects=1 --trials 1 --set render.enabled=false --out "$w/g"
+# The sweep's run variable opens a sweep only to its own runs while it runs (it holds the lock).
+holds 2 "$tmp/sw" "" "--out '$tmp/sw/runs/0000' is inside the sweep '$tmp/sw'" -- \
+  env "SABENCH_SWEEP_RUN=$tmp/sw/runs/0000" "${spray[@]}" --out "$tmp/sw/runs/0000"
+holds 2 "$tmp/sw" "" "--out '$tmp/sw/runs/0001' is inside the sweep '$tmp/sw'" -- \
+  env SABENCH_SWEEP_RUN=/ "${spray[@]}" --out "$tmp/sw/runs/0001"
+# Files named as what they are: a command log of comments only, a UTF-16 config.
+printf '# sabench command log\n# nothing else\n' >"$tmp/comments.csv"
+holds 2 "$w" "" "command log $tmp/comments.csv:2: only comments or blank lines: expected the header" -- "$sabench" grasp --check --log "$tmp/comments.csv"
+printf '[task]\npsi = 0.3\n' | iconv -t UTF-16 >"$tmp/u16.toml"
+holds 2 "$w" "" "$tmp/u16.toml:1: the file is UTF-16 or binary" -- "${spray[@]}" --check --config "$tmp/u16.toml"
+
 finish test_battery
