@@ -4,10 +4,12 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -408,12 +410,29 @@ std::string sweep_holding(const std::string& path) {
   return "";
 }
 
+namespace {
+
+// Whether a sweep (or merge) holds the lock of directory dir (harness/sweep_dir.cpp lock_dir).
+bool sweep_locked(const std::string& dir) {
+  const int fd = open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool locked = flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  close(fd);
+  return locked;
+}
+
+}  // namespace
+
 void output_refuse_sweep(const std::string& path, const std::string& what) {
   const std::string sweep = sweep_holding(path);
   if (sweep.empty()) return;
   const char* run = std::getenv(kSweepRunEnv);
-  // The run the sweep started into this directory, and what it writes inside its own --out.
-  if (run && *run && (path_real(path) == run || !path_inside(run, path).empty())) return;
+  // The run the sweep started into this directory, and what it writes inside its own --out: only a
+  // run of this sweep's runs/ while the sweep runs (it holds the directory's lock), so the variable
+  // set by hand (or to "/") opens nothing.
+  if (run && *run && (path_real(path) == run || !path_inside(run, path).empty()) &&
+      fs::path(run).parent_path() == fs::path(sweep) / "runs" && sweep_locked(sweep))
+    return;
   throw InputError(what + " is inside the sweep '" + sweep +
                    "': its runs are written by sabench sweep alone (rerun or resume the sweep with its --out '" +
                    sweep + "'); give a path outside it");
@@ -499,8 +518,8 @@ void output_file_check(const std::string& path, const FileFormat& f, const std::
     throw InputError(what + " exists and is not a file sabench wrote (not " + f.name + "): give another path");
 }
 
-std::vector<std::string> output_parents_make(const std::string& path) {
-  const std::string what = "--out '" + path + "'";
+std::vector<std::string> output_parents_make(const std::string& path, const std::string& option) {
+  const std::string what = option + " '" + path + "'";
   const fs::path parent = normal_path(path).parent_path();
   std::vector<std::string> made;
   for (fs::path a = parent; status_of(a, true, what).type() == fs::file_type::not_found; a = a.parent_path())
@@ -524,11 +543,12 @@ namespace {
 // The hidden .NAME.partial-PID sibling of path that an OutputDir or OutputFile writes into: the
 // missing parents made (into made), stale partials of earlier runs removed, the signal handler's
 // slot claimed before the directory exists (a signal then finds nothing to remove). Throws
-// RuntimeError "WHAT: FAILED: ..." with everything undone.
-std::string partial_make(const std::string& path, const std::string& what, const char* failed,
+// RuntimeError "OPTION 'PATH': FAILED: ..." with everything undone.
+std::string partial_make(const std::string& path, const std::string& option, const char* failed,
                          std::vector<std::string>& made, int& slot) {
   const fs::path p = normal_path(path);
-  made = output_parents_make(path);
+  const std::string what = option + " '" + path + "'";
+  made = output_parents_make(path, option);
   output_dir_remove_stale(p.parent_path().string(), p.filename().string());
   const std::string dir = hidden_sibling(p, ".partial-").string();
   std::error_code ec;
@@ -554,9 +574,18 @@ void partial_drop(const std::string& dir, const std::vector<std::string>& made, 
 
 }  // namespace
 
+void output_writable_check(const std::string& path, const std::string& option, bool file) {
+  std::vector<std::string> made;
+  int slot = -1;
+  const std::string dir =
+      partial_make(path, option, file ? "cannot create a file beside it" : "cannot create directory", made, slot);
+  partial_drop(dir, made, /*committed=*/false, slot);
+}
+
 OutputDir::OutputDir(std::string dir, OutputKind kind) : dir_(std::move(dir)), kind_(kind) {
   output_dir_check(dir_, kind_);
-  tmp_ = partial_make(dir_, "--out '" + dir_ + "'", "cannot create directory", made_, slot_);
+  tmp_ = partial_make(dir_, kind_ == OutputKind::Reference ? "the reference" : "--out", "cannot create directory",
+                      made_, slot_);
 }
 
 OutputDir::~OutputDir() { partial_drop(tmp_, made_, committed_, slot_); }
@@ -613,7 +642,7 @@ void OutputDir::commit() {
 OutputFile::OutputFile(std::string path, const FileFormat& f, std::string option)
     : path_(std::move(path)), option_(std::move(option)), format_(f) {
   output_file_check(path_, format_, option_);
-  dir_ = partial_make(path_, option_ + " '" + path_ + "'", "cannot create a file beside it", made_, slot_);
+  dir_ = partial_make(path_, option_, "cannot create a file beside it", made_, slot_);
   tmp_ = (fs::path(dir_) / normal_path(path_).filename()).string();
 }
 
@@ -634,6 +663,23 @@ void OutputFile::commit() {
     if (slot_ >= 0) g_slots[slot_].state.store(kCommitted);  // nothing left to remove
   }
   fs::remove_all(dir_, ec);
+}
+
+std::string output_paths_shown(const std::string& text) {
+  static constexpr std::string_view kTag = ".partial-";
+  std::string shown;
+  std::size_t i = 0;
+  for (std::size_t p = text.find(kTag); p != std::string::npos; p = text.find(kTag, p + kTag.size())) {
+    const std::size_t slash = text.rfind('/', p), digits = p + kTag.size();
+    std::size_t end = digits;
+    while (end < text.size() && std::isdigit(static_cast<unsigned char>(text[end]))) ++end;
+    if (slash == std::string::npos || slash < i || slash + 2 > p || text[slash + 1] != '.' || end == digits) continue;
+    const std::string name = text.substr(slash + 2, p - slash - 2);  // .NAME.partial-PID
+    shown.append(text, i, slash + 1 - i).append(name);
+    i = end;
+    if (text.compare(i, name.size() + 1, "/" + name) == 0) i += name.size() + 1;  // OutputFile's NAME inside
+  }
+  return shown.append(text, i);
 }
 
 void write_text(const std::string& path, const std::string& text) {

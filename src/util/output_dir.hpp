@@ -144,9 +144,15 @@ class OutputFile {
   int slot_ = -1;
 };
 
+// What --check runs for an output path that passed its checks: makes and removes again the hidden
+// directory (and the missing parents) an OutputDir (file false) or OutputFile (file true) of path
+// makes first, so a path the file system refuses (under /proc or /sys, a read-only mount, no
+// permission) fails --check with the run's RuntimeError. Nothing is left.
+void output_writable_check(const std::string& path, const std::string& option, bool file);
+
 // Creates the missing parent directories of an output path; returns those it made, deepest first.
-// RuntimeError naming --out if that fails (leaving none of them).
-std::vector<std::string> output_parents_make(const std::string& path);
+// RuntimeError naming the option ("--out", "--video") if that fails (leaving none of them).
+std::vector<std::string> output_parents_make(const std::string& path, const std::string& option = "--out");
 // Removes what output_parents_make made, each only while empty: a failed run leaves nothing.
 void output_parents_remove(const std::vector<std::string>& made);
 
@@ -160,6 +166,11 @@ std::string path_kind(const std::string& path, bool follow = false);
 // missing, else removed. name empty: those of
 // every NAME in parent (a sweep's runs/), else only NAME's. Live processes' siblings are kept.
 void output_dir_remove_stale(const std::string& parent, const std::string& name = "");
+
+// A message with every hidden partial path (".NAME.partial-PID/FILE" of an OutputDir, the file
+// ".NAME.partial-PID/NAME" of an OutputFile) shown as the path the user gave ("NAME/FILE",
+// "NAME"): what main prints (a failed write names the file, never sabench's hidden sibling).
+std::string output_paths_shown(const std::string& text);
 
 // Writes text to path, throwing RuntimeError naming the path (and the system's reason) when it
 // cannot be written.
