@@ -270,19 +270,24 @@ def profiles(rep, figdir, sweep="grasp_profiles", heading="### Fig. 4 across ope
     rep.add(f"![Fig. 4 across operators{where}](figures/{png})", "")
 
 
-AXES = ("operator.sigma_depth", "operator.k_margin", "operator.eta", "operator.tau", "operator.delay",
-        "task.protective_stop.duration")
+def axes(rs):
+    """The parameters a sweep varies one at a time: its case keys (the columns of runs.csv between
+    status and seed, in the sweep file's order) other than the mode and the profile."""
+    cols = list(rs[0])
+    keys = cols[cols.index("status") + 1:cols.index("seed")]
+    return tuple(k for k in keys if k not in ("mode", "operator.profile"))
 
 
 def sensitivity(rep, figdir):
     """The verdict's sensitivity (bench/grasp_sensitivity.toml): the expert, then each assumed
-    parameter of AXES at a low and a high value with the others at the expert's, both modes."""
+    parameter the sweep varies at a low and a high value with the others at the expert's, both modes."""
     _, rs = sweep_section(rep, "grasp_sensitivity", "### Where the verdict flips: the operator model's assumed parameters")
     if not rs:
         return
+    params = axes(rs)
     cells = {}  # (axis or None, value) -> {mode: run}
     for r in rs:
-        set_ = [(a, r[a]) for a in AXES if r.get(a) not in (None, "")]
+        set_ = [(a, r[a]) for a in params if r.get(a) not in (None, "")]
         cells.setdefault(set_[0] if set_ else (None, ""), {})[r["mode"]] = r
 
     def cell(key):
@@ -296,7 +301,7 @@ def sensitivity(rep, figdir):
 
     base = cell((None, ""))
     rows = []  # (axis, value, cell)
-    for a in AXES:
+    for a in params:
         for v in sorted({k[1] for k in cells if k[0] == a}, key=float):
             rows.append((a, v, cell((a, v))))
     rep.add("Input modulation against direct control with the expert operator, each assumed parameter at a low "
@@ -322,7 +327,7 @@ def sensitivity(rep, figdir):
                          "parameter space (one parameter at a time)", bool(reached)))
 
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
-    for i, a in enumerate(AXES):
+    for i, a in enumerate(params):
         mine = [(v, c) for a_, v, c in rows if a_ == a and c is not None]
         for j, (v, c) in enumerate(mine):  # low below, high above the parameter's line
             y = i + (0.18 if j else -0.18)
@@ -332,7 +337,7 @@ def sensitivity(rep, figdir):
     if base is not None:
         ax.axvline(base[0], color="0.4", lw=1, ls="--", label=f"the expert ({fmt(base[0])})")
     ax.axvline(PAPER_RATIO, color="C3", lw=1, ls=":", label=f"the paper's {PAPER_RATIO}x")
-    ax.set_yticks(range(len(AXES)), [a.split(".")[-1] for a in AXES])
+    ax.set_yticks(range(len(params)), [a.split(".")[-1] for a in params])
     ax.set_xlabel("direct / modulation completion time (^ faster, v slower, o no difference beyond the spread)")
     ax.legend(loc="lower right", fontsize=8)
     ax.set_title("Sensitivity of the Fig. 4 verdict, one parameter at a time")

@@ -183,17 +183,22 @@ Vec3 OperatorModel::perceived_object(const OperatorView& v, int k) {
   return v.objects[k] + bias_[k] + p_.sigma_look * Vec3(n01_(rng_), n01_(rng_), n01_(rng_));
 }
 
-Vec3 OperatorModel::velocity_to(const Vec3& from, const Vec3& goal, double room, const Vec3& n) const {
+Vec3 OperatorModel::velocity_to(const Vec3& from, const Vec3& goal, double room, const Vec3& n, bool grasp) const {
   Vec3 v = k_fitts_ * (goal - from);
   // Steering law in its local form, v = W_eff / tau over a tunnel W_eff = 2 room wide, with a
-  // creep speed of a tenth of v_max so the operator never stalls.
-  const double cap = std::min(p_.v_max, std::max(0.1 * p_.v_max, 2 * room / p_.tau));
+  // creep speed of a tenth of v_max so the operator never stalls. At a grasp the tunnel is at
+  // least the grasp's tolerance wide: the grasp itself brings the fingers near the neighbours.
+  const double tunnel = grasp ? std::max(room, p_.tol_grasp) : room;
+  const double cap = std::min(p_.v_max, std::max(0.1 * p_.v_max, 2 * tunnel / p_.tau));
   const double s = v.norm();
   if (s > cap) v *= cap / s;
   // Its reaction: towards the solid no faster than it can stop within room after it reacts (the
-  // robot stops within a cycle of the released stick); inside its margin it backs off.
+  // robot stops within a cycle of the released stick); inside its margin it backs off. At a grasp
+  // it does not back off, but closes only as fast as it could stop within the clearance it
+  // perceives (its margin set aside, at most tol_grasp): on a solid it sees touching, not at all.
   const double react = p_.delay + p_.latency + dt_;
-  const double lo = room >= 0 ? -room / react : std::min(p_.v_max, -k_fitts_ * room);
+  const double stop = grasp ? std::max(room, std::min(c_perc_, p_.tol_grasp)) : room;
+  const double lo = stop >= 0 ? -stop / react : std::min(p_.v_max, -k_fitts_ * stop);
   const double vn = v.dot(n);
   if (vn < lo) v += (lo - vn) * n;
   const double m = v.norm();
@@ -354,6 +359,14 @@ void OperatorModel::enter(Phase ph, double t) {
   best_t_ = t;
 }
 
+bool OperatorModel::held_off(double d, double t) {
+  if (d < best_e_ - p_.tol_fine) {
+    best_e_ = d;
+    best_t_ = t;
+  }
+  return t - best_t_ > p_.stall_time;
+}
+
 void OperatorModel::re_aim(const Vec3& n) {
   // Its aim moved away from the solid it came up against (the horizontal part of n, from the solid
   // to the robot), by the lateral error the grasp tolerates.
@@ -402,17 +415,27 @@ OperatorModel::Motion OperatorModel::approach(const OperatorView& view, const Ve
   const Vec3 e = goal - tcp;
   // Over the object's surroundings the grasp itself brings the fingers near its neighbours:
   // there it accepts the grasp's tolerance as its margin, as in the descent.
-  const double near = e.head<2>().norm() < route_.side ? std::max(room, p_.tol_grasp) : room;
+  const bool near = e.head<2>().norm() < route_.side;
   // After putting an askew grasp down it first rises straight up from it, the open fingers clear
   // of its neighbours, and aims again from above.
   if (rise_ && tcp.z() > goal.z() - p_.tol_coarse) rise_ = false;
   const Vec3 to = rise_ ? Vec3(tcp.x(), tcp.y(), goal.z()) : route_to(view, tcp, goal, route_.depth, -1);
-  Motion m{velocity_to(tcp, to, near, view.clearance_n), yaw_to(view)};
+  Motion m{velocity_to(tcp, to, room, view.clearance_n, near), yaw_to(view)};
   if (rise_) return m;
   // Above the object is above it at any height up to the approach point's: a tool that is already
   // lower (brought there by the assistance, or by a failed grasp) comes down from where it is.
-  if (e.head<2>().norm() < grasp_tolerance(view) + capture() && e.z() > -p_.tol_coarse && yaw_aligned())
+  if (e.head<2>().norm() < grasp_tolerance(view) + capture() && e.z() > -p_.tol_coarse && yaw_aligned()) {
     enter(Phase::Descend, view.t);
+  } else if (!near) {
+    best_e_ = INFINITY;
+    best_t_ = view.t;
+  } else if (held_off(e.norm(), view.t)) {
+    // Over the target it does not close on a neighbour it perceives: held off from the point above
+    // the object for stall_time, it re-aims away from the nearest solid, as coming down.
+    re_aim(view.clearance_n);
+    best_e_ = INFINITY;
+    best_t_ = view.t;
+  }
   return m;
 }
 
@@ -420,7 +443,7 @@ OperatorModel::Motion OperatorModel::descend(const OperatorView& view, const Vec
   if (put_down_) {  // an askew grasp: down to where it closed, still holding, then open
     grip_ = true;
     const Vec3 goal(hold_xy_.x(), hold_xy_.y(), lift_z0_);
-    Motion m{velocity_to(tcp, goal, std::max(room, p_.tol_grasp), view.clearance_n), 0};
+    Motion m{velocity_to(tcp, goal, room, view.clearance_n, true), 0};
     if ((goal - tcp).norm() < p_.tol_grasp) enter(Phase::Release, view.t);
     return m;
   }
@@ -430,17 +453,14 @@ OperatorModel::Motion OperatorModel::descend(const OperatorView& view, const Vec
   Vec3 goal = obj + Vec3(0, 0, p_.grasp_offset);
   // It brings the open fingertips down to the table, not onto it.
   goal.z() = std::max(goal.z(), s_.table_z + route_.depth + p_.tol_grasp);
-  Motion m{velocity_to(tcp, goal, std::max(room, p_.tol_grasp), view.clearance_n), yaw_to(view)};
+  Motion m{velocity_to(tcp, goal, room, view.clearance_n, true), yaw_to(view)};
   const Vec3 e = goal - tcp;
   const double d = std::hypot(std::max(0.0, e.head<2>().norm() - capture()), e.z());
   if (d < grasp_tolerance(view) && yaw_aligned()) {
     enter(Phase::Close, view.t);
     ++attempts_;
     ++attempts_total_;
-  } else if (d < best_e_ - p_.tol_fine) {
-    best_e_ = d;
-    best_t_ = view.t;
-  } else if (view.t - best_t_ > p_.stall_time) {
+  } else if (held_off(d, view.t)) {
     // No closer for stall_time: something holds the tool off where it aims (a solid beside a
     // misjudged object, or the assistance keeping it clear of one). A person re-aims: back above
     // the object, the aim moved away from the nearest solid.

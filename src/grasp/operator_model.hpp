@@ -220,7 +220,9 @@ class OperatorModel {
   Vec3 bias(double lateral, double depth);
   Vec3 perceived_object(const OperatorView& v, int k);
   double sigma_perc(const Vec3& n) const;
-  Vec3 velocity_to(const Vec3& from, const Vec3& goal, double room, const Vec3& n) const;
+  // grasp: over the target's surroundings and in the descent (the tunnel at least tol_grasp wide;
+  // inside its margin it does not back off and closes no faster than it could stop within c).
+  Vec3 velocity_to(const Vec3& from, const Vec3& goal, double room, const Vec3& n, bool grasp = false) const;
   Vec3 route_to(const OperatorView& v, const Vec3& tcp, const Vec3& goal, double depth, int held);
   double grasp_tolerance(const OperatorView& v) const;
   double yaw_to(const OperatorView& v);
@@ -231,6 +233,8 @@ class OperatorModel {
   Vec3 drop_point(const OperatorView& v);
   void trust(const OperatorView& v, double c, double sigma);
   bool fell_off(const OperatorView& view, const Vec3& obj);
+  // Coming to its goal (d from it, m) at t: no closer by tol_fine for stall_time.
+  bool held_off(double d, double t);
   void re_aim(const Vec3& n);
 
   OperatorParams p_;
