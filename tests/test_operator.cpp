@@ -318,6 +318,43 @@ TEST(Operator, MarginRuleBoundsTheSpeedTowardsASolid) {
   EXPECT_NEAR(v_rel.y(), 0.01 / react, 1e-9);
 }
 
+// Over the target (within the gripper's side reach of the point above it) the grasp brings the
+// fingers near its neighbours, so inside its margin the operator does not back off; but it closes
+// on a solid no faster than it could stop within the clearance it perceives (at most tol_grasp):
+// on one it sees touching, not at all (issue 21: the noisy pilot's contacts beside obstacle_1
+// came from closing at tol_grasp / reaction with zero perceived clearance). Held off from the
+// point above the object for stall_time, it re-aims away from the solid, by tol_grasp.
+TEST(Operator, OverTheTargetItNeverClosesOnASolidItSeesTouching) {
+  ModelFixture f;
+  OperatorParams p = quiet_params();  // margin 2 cm, perceived clearance exact
+  const double dt = 0.02, react = p.delay + p.latency + dt;
+  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  OperatorRoute route;
+  route.side = 0.08;
+  const Vec3 n = Vec3(0, 0.6, 0.8);  // a neighbour's top edge below and beside the open fingers
+  const auto run = [&](double clearance, int cycles) {
+    OperatorModel m(p, f.scene, {0}, dt, 1, AssistanceMeasure{}, Vec3(-1, 0, 0), 0, route, false);
+    // 5 cm above the point above the object, so that it stays in the approach.
+    f.view.tcp = f.view.objects[0] + m.object_bias(0) + Vec3(0, 0, p.approach_height + 0.05);
+    f.view.clearance = clearance;
+    f.view.clearance_n = n;
+    f.view.t = 0;
+    OperatorCommand c;
+    for (int i = 0; i < cycles; ++i, f.view.t += dt) c = m.step(f.view);  // past the delay line
+    EXPECT_EQ(m.phase(), OperatorModel::Phase::Approach);
+    return std::pair{Vec3(c.stick * p.v_max), m.object_bias(0)};
+  };
+  for (double c : {0.0, 0.004, 0.03}) {  // touching, inside its margin, outside it
+    const Vec3 v = run(c, 40).first;
+    EXPECT_NEAR(v.dot(n), -std::min(c, p.tol_grasp) / react, 1e-9) << c;
+  }
+  // Seen touching and held off: after stall_time its aim moves away from the solid (n's
+  // horizontal part), by tol_grasp.
+  const Vec3 b0 = run(0.0, 10).second, b1 = run(0.0, static_cast<int>((p.stall_time + 0.5) / dt)).second;
+  EXPECT_NEAR((b1 - b0).y(), p.tol_grasp, 1e-9);
+  EXPECT_NEAR((b1 - b0).x(), 0.0, 1e-9);
+}
+
 // A grasp seen askew after lifting (the held object's offset from the gripper's axis beyond
 // tol_askew, judged against the fingers: no depth bias): the operator puts it down where it closed,
 // still holding it, opens, rises straight up and grasps again, its aim corrected by the offset it
