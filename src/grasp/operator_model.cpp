@@ -72,8 +72,8 @@ void operator_keys(KeyVisitor& v, OperatorParams& p) {
            kNonNegative);
   v.number(p.stall_time,
            {"operator.stall_time", "s",
-            "coming down to an object, how long the operator goes on without getting closer before it re-aims "
-            "(assumed)"},
+            "coming down to an object or over it, how long the operator goes on without getting closer before "
+            "it re-aims (assumed)"},
            kPositive);
   v.choice(p.told,
            {"operator.told", "",
@@ -414,7 +414,7 @@ OperatorModel::Motion OperatorModel::approach(const OperatorView& view, const Ve
   const Vec3 goal = obj + Vec3(0, 0, p_.approach_height);
   const Vec3 e = goal - tcp;
   // Over the object's surroundings the grasp itself brings the fingers near its neighbours:
-  // there it accepts the grasp's tolerance as its margin, as in the descent.
+  // there it keeps its margin without backing off, as in the descent (velocity_to's grasp).
   const bool near = e.head<2>().norm() < route_.side;
   // After putting an askew grasp down it first rises straight up from it, the open fingers clear
   // of its neighbours, and aims again from above.

@@ -33,6 +33,10 @@
 //     along a solid); and its own reaction: the speed towards the nearest solid is at most what
 //     lets it stop within c - m_req after its reaction, v (delay + latency + dt) <= c - m_req
 //     (the robot stops within a cycle of the released stick); inside its margin it backs off.
+//     Over the target's surroundings and coming down, the grasp itself brings the fingers near
+//     its neighbours: there the tunnel is at least tol_grasp wide and inside its margin it does
+//     not back off, but it closes on a solid no faster than it could stop within the clearance it
+//     perceives, v (delay + latency + dt) <= min(c, tol_grasp): on one it sees touching, not at all.
 //     The margin m_req = (1 - rho) gamma k_margin sigma_perc: it delegates its margin as it
 //     relies on the assistance (none kept at full reliance; assumed, swept), and gamma, 1 at the
 //     start, rises after every collision, gamma <- gamma + eta_margin (margin_gain_max - gamma).
@@ -49,8 +53,9 @@
 //     backs away along the contact's normal until it is outside its margin (at most
 //     backoff_time), and goes on with what it was doing; after a collision on the way down to
 //     the object it goes back above it, its aim moved away from the contact by tol_grasp; so it
-//     does too when coming down it has got no closer for stall_time (held off by a solid or by
-//     the assistance keeping the arm clear of one): it re-aims away from the nearest solid.
+//     does too when coming down, or over the object on its way to the point above it, it has got
+//     no closer for stall_time (held off by a solid or by the assistance keeping the arm clear of
+//     one): it re-aims away from the nearest solid.
 //  5. Gamepad: the velocity becomes stick deflections (v / v_max per axis), signal-dependent
 //     motor noise (sigma_motor |a| + sigma_tremor), saturation at 1 and a dead zone.
 //  5b. Yaw (operator.controls = "translation_yaw", a second stick): in the approach and the
@@ -101,7 +106,7 @@ struct OperatorParams {
   double eta_margin = 0.5;        // per collision: gamma <- gamma + eta_margin (margin_gain_max - gamma)
   double margin_gain_max = 2;     // the most collisions raise the margin to, in multiples of k_margin sigma
   double backoff_time = 1.0;      // s, the longest it backs away after a protective stop
-  double stall_time = 2.0;        // s coming down without getting closer before it re-aims
+  double stall_time = 2.0;        // s held off (coming down, or over the object) before it re-aims
   std::string told = "arbiter";   // operator.told: whether it is told the robot assists: "arbiter" (what the arbiter
                                   // declares), "assists", "none"
   double tol_grasp = 0.01;        // m, lateral error the grasp tolerates, fingers across the narrow side
