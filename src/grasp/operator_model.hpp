@@ -33,6 +33,10 @@
 //     along a solid); and its own reaction: the speed towards the nearest solid is at most what
 //     lets it stop within c - m_req after its reaction, v (delay + latency + dt) <= c - m_req
 //     (the robot stops within a cycle of the released stick); inside its margin it backs off.
+//     Over the target's surroundings and coming down, the grasp itself brings the fingers near
+//     its neighbours: there the tunnel is at least tol_grasp wide and inside its margin it does
+//     not back off, but it closes on a solid no faster than it could stop within the clearance it
+//     perceives, v (delay + latency + dt) <= min(c, tol_grasp): on one it sees touching, not at all.
 //     The margin m_req = (1 - rho) gamma k_margin sigma_perc: it delegates its margin as it
 //     relies on an assistance that keeps the tool clear (m_A > 0; with m_A = 0 it keeps all of it,
 //     whatever rho; none kept at full reliance; assumed, swept), and gamma, 1 at the
@@ -50,8 +54,9 @@
 //     backs away along the contact's normal until it is outside its margin (at most
 //     backoff_time), and goes on with what it was doing; after a collision on the way down to
 //     the object it goes back above it, its aim moved away from the contact by tol_grasp; so it
-//     does too when coming down it has got no closer for stall_time (held off by a solid or by
-//     the assistance keeping the arm clear of one): it re-aims away from the nearest solid.
+//     does too when coming down, or over the object on its way to the point above it, it has got
+//     no closer for stall_time (held off by a solid or by the assistance keeping the arm clear of
+//     one): it re-aims away from the nearest solid.
 //  5. Gamepad: the velocity becomes stick deflections (v / v_max per axis), signal-dependent
 //     motor noise (sigma_motor |a| + sigma_tremor), saturation at 1 and a dead zone.
 //  5b. Yaw (operator.controls = "translation_yaw", a second stick): in the approach and the
@@ -102,7 +107,7 @@ struct OperatorParams {
   double eta_margin = 0.5;        // per collision: gamma <- gamma + eta_margin (margin_gain_max - gamma)
   double margin_gain_max = 2;     // the most collisions raise the margin to, in multiples of k_margin sigma
   double backoff_time = 1.0;      // s, the longest it backs away after a protective stop
-  double stall_time = 2.0;        // s coming down without getting closer before it re-aims
+  double stall_time = 2.0;        // s held off (coming down, or over the object) before it re-aims
   std::string told = "arbiter";   // operator.told: whether it is told the robot assists: "arbiter" (what the arbiter
                                   // declares), "assists", "none"
   double tol_grasp = 0.01;        // m, lateral error the grasp tolerates, fingers across the narrow side
@@ -225,7 +230,9 @@ class OperatorModel {
   Vec3 bias(double lateral, double depth);
   Vec3 perceived_object(const OperatorView& v, int k);
   double sigma_perc(const Vec3& n) const;
-  Vec3 velocity_to(const Vec3& from, const Vec3& goal, double room, const Vec3& n) const;
+  // grasp: over the target's surroundings and in the descent (the tunnel at least tol_grasp wide;
+  // inside its margin it does not back off and closes no faster than it could stop within c).
+  Vec3 velocity_to(const Vec3& from, const Vec3& goal, double room, const Vec3& n, bool grasp = false) const;
   Vec3 route_to(const OperatorView& v, const Vec3& tcp, const Vec3& goal, double depth, int held);
   double grasp_tolerance(const OperatorView& v) const;
   double yaw_to(const OperatorView& v);
@@ -236,6 +243,8 @@ class OperatorModel {
   Vec3 drop_point(const OperatorView& v);
   void trust(const OperatorView& v, double c, double sigma);
   bool fell_off(const OperatorView& view, const Vec3& obj);
+  // Coming to its goal (d from it, m) at t: no closer by tol_fine for stall_time.
+  bool held_off(double d, double t);
   void re_aim(const Vec3& n);
 
   OperatorParams p_;
