@@ -473,12 +473,16 @@ TEST(Operator, GraspWithinTheAskewToleranceIsCarried) {
 // no phase of a trial lasts more than 3 times its median over the trials (no stall). Issue 21 also
 // asks for at most 0.5 obstacle contacts a trial: the noisy profile is above it (docs/grasping.md
 // "The careful operator"), so the contacts are printed here, not asserted.
+// Issue 21's properties of the operator on its own, over the benchmark's trials (10 of 3 objects,
+// as bench/grasp_profiles.toml and REPORT's "The simulated operator on its own"). Fewer objects
+// are not the same test: a phase's time is summed over a trial's objects, so one slow descent of
+// two weighs more (the novice, seed 3: 3.39x with 2 objects, 2.67x with 3).
 TEST(Operator, CompletesInDirectControlAndStopsAtCollisions) {
-  const int trials = 3;
+  const int trials = 10;
   for (const std::string& profile : operator_profile_names()) {
     Config c;
     for (const std::string& set :
-         {std::string("mode=\"direct\""), std::string("task.objects=2"), std::string("run.time_limit=60"),
+         {std::string("mode=\"direct\""), std::string("task.objects=3"), std::string("run.time_limit=120"),
           std::string("render.enabled=false"), "operator.profile=\"" + profile + "\""})
       c.set(set);
     Settings s = experiment_settings("grasp", c);
@@ -495,8 +499,8 @@ TEST(Operator, CompletesInDirectControlAndStopsAtCollisions) {
       EXPECT_EQ(r.tally.stops > 0, r.tally.collisions() > 0) << profile << " trial " << i + 1;
       ops.push_back(r.operation);
     }
-    // At least 9 of 10 (issue 21): of 3, all (the novice's drops in the carry are now regrasped).
-    EXPECT_EQ(completed, trials) << profile;
+    EXPECT_GE(completed, 9) << profile;  // at least 9 of 10
+    EXPECT_LE(obstacles, 5) << profile;  // at most 0.5 obstacle contacts a trial
     // No stall (issue 21): no trial spends more than 3 times the trials' median in any phase.
     const nlohmann::json stall = grasp_phase_stall(ops);
     EXPECT_LE(stall["ratio"].get<double>(), 3.0) << profile << ": " << stall["phase"].get<std::string>();
