@@ -63,6 +63,13 @@ void run_config(const ConfigArgs& a) {
     std::cout << (a.experiment.empty() ? j : j[a.experiment]).dump(2) << "\n";
     return;
   }
+  // Every experiment's listing in one text is for reading: each has the common keys (mode, scene, ...),
+  // so it is no config file; the header says how to get one.
+  if (which.size() > 1)
+    std::cout << "# Every experiment's config keys, one listing each. This text is not a config file (each listing\n"
+                 "# has mode, scene and the other common keys): for one, name the experiment,\n"
+                 "# e.g. sabench config "
+              << which[0] << " > " << which[0] << ".toml (experiments: " << join(which) << ")\n\n";
   for (std::size_t i = 0; i < which.size(); ++i)
     std::cout << (i ? "\n" : "")
               << schema_toml(experiment_schema_of(which[i]),
@@ -76,7 +83,8 @@ namespace {
 void add_config_command(CLI::App& app) {
   auto args = std::make_shared<ConfigArgs>();
   CLI::App* cmd = app.add_subcommand("config", "Print every config key with its default, range, unit and meaning");
-  cmd->add_option("experiment", args->experiment, "An experiment (default: every one)")
+  cmd->add_option("experiment", args->experiment,
+                  "An experiment (default: every one, one listing each: for reading, not a config file)")
       ->check(CLI::IsMember(experiment_names()));
   cmd->add_flag("--modes", args->modes,
                 "List the modes (registered arbiters) instead: name, meaning, activity signal, variant keys");

@@ -16,6 +16,7 @@ namespace {
 struct RenderArgs {
   RunOptions run;
   std::string scene, camera;
+  bool camera_given = false;  // --camera '' is given too: the free camera, as render.camera = ""
   int width = 0, height = 0;
 };
 
@@ -38,7 +39,9 @@ void run_render(const RenderArgs& a) {
   RunOptions o = a.run;
   const std::size_t given = o.sets.size();
   if (!a.scene.empty()) shorthand_set(o, given, "--scene " + a.scene, "scene=" + value_text(a.scene));
-  if (!a.camera.empty()) shorthand_set(o, given, "--camera " + a.camera, "render.camera=" + value_text(a.camera));
+  if (a.camera_given)
+    shorthand_set(o, given, "--camera " + (a.camera.empty() ? "''" : a.camera),
+                  "render.camera=" + value_text(a.camera));
   if (a.width) shorthand_set(o, given, "--width " + std::to_string(a.width), "render.width=" + std::to_string(a.width));
   if (a.height)
     shorthand_set(o, given, "--height " + std::to_string(a.height), "render.height=" + std::to_string(a.height));
@@ -70,7 +73,8 @@ void run_render(const RenderArgs& a) {
   OutputFile file(o.out, kPngFormat, "--out");
   png_write(file.tmp(), img);
   file.commit();
-  std::cout << "wrote " << o.out << " (" << width << "x" << height << ", " << scene << ", camera " << camera << ")\n";
+  std::cout << "wrote " << o.out << " (" << width << "x" << height << ", " << scene << ", "
+            << (camera.empty() ? "the free camera" : "camera " + camera) << ")\n";
 }
 
 }  // namespace
@@ -80,8 +84,15 @@ namespace {
 void add_render_command(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "Render a scene off-screen (OSMesa) to a PNG");
-  cmd->add_option("--scene", args->scene, "Scene file or name (grasp, spray, spray_curved)");
-  cmd->add_option("--camera", args->camera, "Named camera (default: overview)");
+  cmd->add_option("--scene", args->scene, "Scene file or name (grasp, spray, spray_curved)")->check(path_arg(false));
+  cmd->add_option_function<std::string>(
+         "--camera",
+         [args](const std::string& c) {
+           args->camera = c;
+           args->camera_given = true;
+         },
+         "Named camera (default: overview; '' the free camera)")
+      ->type_name("NAME");
   // The ranges of render.width and render.height (the scene's off-screen buffer may allow less).
   cmd->add_option("--width", args->width, "Image width in pixels (1 to 1920)")->transform(int_arg(1, 1920));
   cmd->add_option("--height", args->height, "Image height in pixels (1 to 1080)")->transform(int_arg(1, 1080));

@@ -57,6 +57,15 @@ int main(int argc, char** argv) try {
     // --help and --version print as CLI11 does; a usage error is one line like every other error.
     if (e.get_exit_code() == 0) {
       code = app.exit(e);
+    } else if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+      // CLI11 lists the arguments in reverse and an empty one as nothing: in order, each quoted.
+      const CLI::App* at = &app;
+      for (const CLI::App* s : app.get_subcommands()) at = s;
+      std::string args;
+      for (const std::string& s : at->remaining()) args += (args.empty() ? "'" : " '") + s + "'";
+      std::fprintf(stderr, "sabench: error: %s: not expected: %s (see --help)\n",
+                   at == &app ? "sabench" : at->get_name().c_str(), shown(args.c_str()).c_str());
+      code = sa::kExitUsage;
     } else {
       std::fprintf(stderr, "sabench: error: %s (see --help)\n", shown(e.what()).c_str());
       code = sa::kExitUsage;
