@@ -39,7 +39,7 @@ void run_experiment(const ExperimentDef& def, const ExperimentArgs& a) {
     if (it == a.flags.end() || it->second.empty()) continue;
     const std::string flag = std::string(f.flag) + " " + it->second;
     for (const std::string& also : f.also) shorthand_set(o, given, flag, also);
-    shorthand_set(o, given, flag, std::string(f.key) + "=" + value_text(it->second));
+    shorthand_set(o, given, flag, std::string(f.key) + "=" + value_text(it->second), /*path=*/true);
   }
   Settings s = experiment_settings(def.name, load_config(o));
   const ExperimentResult r = [&] {

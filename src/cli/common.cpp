@@ -102,7 +102,17 @@ Config load_config(const RunOptions& o) {
   return c;
 }
 
-void shorthand_set(RunOptions& o, std::size_t given, const std::string& flag, const std::string& assignment) {
+void shorthand_set(RunOptions& o, std::size_t given, const std::string& flag, const std::string& assignment,
+                   bool path) {
+  // A path's two spellings of one file (./x.csv, x.csv) are one value.
+  const auto same = [path](const Value& a, const Value& b) {
+    if (a == b) return true;
+    const auto* x = std::get_if<std::string>(&a);
+    const auto* y = std::get_if<std::string>(&b);
+    std::error_code ec, ec2;
+    return path && x && y && !x->empty() && !y->empty() &&
+           std::filesystem::weakly_canonical(*x, ec) == std::filesystem::weakly_canonical(*y, ec2) && !ec && !ec2;
+  };
   Config mine, theirs;
   try {
     for (std::size_t i = 0; i < given; ++i) mine.set(o.sets[i]);
@@ -111,7 +121,7 @@ void shorthand_set(RunOptions& o, std::size_t given, const std::string& flag, co
   theirs.set(assignment);
   for (const auto& [key, e] : theirs.entries()) {
     const auto it = mine.entries().find(key);
-    if (it != mine.entries().end() && it->second.value != e.value)
+    if (it != mine.entries().end() && !same(it->second.value, e.value))
       throw InputError(text_cut(flag) + " and " + it->second.origin + " give the key '" + key +
                        "' two values: give it once");
   }

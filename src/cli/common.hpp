@@ -39,8 +39,10 @@ Config load_config(const RunOptions& o);
 // A flag that is a shorthand for config keys (--mode for mode, --log for operator.log and
 // operator.source): its assignment is appended to o.sets, after the user's own --set (the first
 // `given` of o.sets), so it wins over the config file. InputError naming both spellings when one of
-// the user's --set gives a key of the assignment another value (the same value is accepted).
-void shorthand_set(RunOptions& o, std::size_t given, const std::string& flag, const std::string& assignment);
+// the user's --set gives a key of the assignment another value (the same value is accepted; with
+// path, the same file by another spelling too: ./x.csv and x.csv).
+void shorthand_set(RunOptions& o, std::size_t given, const std::string& flag, const std::string& assignment,
+                   bool path = false);
 
 // Validators with plain messages, for CLI11's ->check().
 // A path: not empty, at most kPathMax characters, no component longer than 255 (the longest name

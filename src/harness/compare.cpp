@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -110,9 +111,33 @@ bool number(const std::string& s, double& v) {
   return end == s.c_str() + s.size();
 }
 
-std::string sweep_hash(const std::string& dir) {
-  const auto j = nlohmann::json::parse(read_text(dir + "/sweep.json"), nullptr, false);
-  return j.is_object() ? j.value("hash", "") : "";
+nlohmann::json sweep_info(const std::string& dir) {
+  auto j = nlohmann::json::parse(read_text(dir + "/sweep.json"), nullptr, false);
+  return j.is_object() ? j : nlohmann::json::object();
+}
+
+// What differs between two sweep.json of one name (their hashes differ): the --quick form, the
+// first line of the sweep file that differs, or else a file it names (config = ...).
+std::string sweep_change(const nlohmann::json& run, const nlohmann::json& ref) {
+  const auto text = [](const nlohmann::json& j, const char* k) {
+    return j.contains(k) && j[k].is_string() ? j[k].get<std::string>() : std::string();
+  };
+  std::string why = "the sweep's hash is " + text(run, "hash") + " in the run, " + text(ref, "hash") +
+                    " in the reference (the runs it defines differ): ";
+  const bool qa = run.value("quick", false), qb = ref.value("quick", false);
+  if (qa != qb) return why + "the " + (qa ? "run" : "reference") + " is the sweep's --quick form";
+  std::istringstream a(text(run, "text")), b(text(ref, "text"));
+  std::string la, lb;
+  for (int n = 1;; ++n) {
+    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+    if (!ga && !gb) break;
+    if (!ga) la = "(end of file)";
+    if (!gb) lb = "(end of file)";
+    if (la != lb)
+      return why + "line " + std::to_string(n) + " of the sweep file is '" + text_cut(la, 80) + "' in the run, '" +
+             text_cut(lb, 80) + "' in the reference";
+  }
+  return why + "the sweep file's text is the same: a file it names (config = ...) changed";
 }
 
 // The sweep directories of a reproduce root: those with a sweep.json.
@@ -141,8 +166,9 @@ SweepComparison compare_sweep(const std::string& name, const std::string& fresh,
     c.missing.push_back("the run has no sweep " + name);
     return c;
   }
-  if (sweep_hash(a) != sweep_hash(b)) {
+  if (const auto ia = sweep_info(a), ib = sweep_info(b); ia.value("hash", "") != ib.value("hash", "")) {
     c.status = "sweep changed";  // another sweep file (or its --quick form): nothing to compare
+    c.differences.push_back(sweep_change(ia, ib));
     return c;
   }
   c.status = "compared";

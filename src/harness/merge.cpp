@@ -45,6 +45,7 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
   std::error_code ec;
   const fs::path out_abs = fs::weakly_canonical(out, ec);
   nlohmann::json first;
+  std::map<fs::path, std::string> seen;  // each input's real path -> as given
   for (const auto& d : inputs) {
     if (const std::string kind = path_kind(d, /*follow=*/true); kind != "a directory")
       throw InputError("merge: '" + d + "' is " + (kind == "nothing" ? "missing" : kind) +
@@ -53,6 +54,8 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
     if (!info) throw InputError("merge: '" + d + "' is not a sweep output directory (no sweep.json)");
     if (fs::weakly_canonical(d, ec) == out_abs)
       throw InputError("merge: --out '" + out + "' is also an input; merge into a new directory");
+    if (const auto [it, added] = seen.emplace(fs::canonical(d, ec), d); !added)
+      throw InputError("merge: '" + d + "' and '" + it->second + "' are the same directory: give each shard once");
     if (first.is_null()) first = *info;
     else if (info->value("hash", "") != first.value("hash", ""))
       throw InputError("merge: '" + d + "' comes from a different sweep (" + info->value("sweep", "?") + ", hash " +

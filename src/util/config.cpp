@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -22,6 +25,28 @@ bool valid_key(const std::string& key) {
   for (char c : key)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
   return true;
+}
+
+// A number TOML's syntax would take but that no double or 64-bit integer holds (1e999, 2^64): what
+// it is, or "" (the parser calls it a bad value, and a --set bare word became a string).
+std::string number_out_of_range(const std::string& t) {
+  if (t.empty() || t.find_first_not_of("+-0123456789_.eE") != std::string::npos) return "";
+  std::string digits = t;
+  digits.erase(std::remove(digits.begin(), digits.end(), '_'), digits.end());
+  if (digits.find_first_of(".eE") == std::string::npos) {
+    std::int64_t i = 0;
+    const char* b = digits.c_str() + (digits[0] == '+');
+    const auto [end, err] = std::from_chars(b, digits.c_str() + digits.size(), i);
+    return err == std::errc::result_out_of_range && end == digits.c_str() + digits.size()
+               ? "the integer " + text_cut(t) + " is out of range: expected at most 2^63 - 1 in magnitude"
+               : "";
+  }
+  errno = 0;
+  char* end = nullptr;
+  const double d = std::strtod(digits.c_str(), &end);
+  if (end != digits.c_str() + digits.size() || errno != ERANGE) return "";
+  if (std::isinf(d)) return "the number " + text_cut(t) + " is out of range for a double (at most about 1.8e308)";
+  return "";  // an underflow is read as 0 or a subnormal, as TOML reads it
 }
 
 // Well-formed UTF-8 (no overlongs, surrogates or code points past U+10FFFF), as JSON needs: the
@@ -253,8 +278,12 @@ Config Config::load(const std::string& path) {
   try {
     root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
+    const std::string d(e.description());
+    const auto q = d.find('\'');
+    const std::string range =
+        q == std::string::npos ? "" : number_out_of_range(d.substr(q + 1, d.find('\'', q + 1) - q - 1));
     throw InputError(path + ":" + std::to_string(e.source().begin.line) +
-                     ": TOML syntax error: " + std::string(e.description()));
+                     (range.empty() ? ": TOML syntax error: " + d : ": " + range));
   }
   Config c;
   flatten(
@@ -282,6 +311,8 @@ void Config::set(const std::string& assignment) {
     }
   }
   if (!is_toml) {  // a bare word: take it as a string
+    if (const std::string range = number_out_of_range(text); !range.empty())
+      throw InputError("--set " + text_cut(assignment) + ": " + range);
     if (!valid_utf8(text)) throw InputError("--set '" + text_cut(assignment) + "': the value is not valid UTF-8");
     parsed.insert_or_assign("v", text);
   }
