@@ -120,6 +120,11 @@ void sweep_check(const SweepFile& s, const SweepOptions& o) {
   std::vector<std::string> errors(static_cast<std::size_t>(jobs));  // a check that could not be started
   std::atomic<size_t> next{0};
   std::atomic<bool> refused{false};
+  // 10^4 configurations take minutes to check: the pass shows its progress as the runs do.
+  Progress bar(static_cast<double>(distinct.size()), s.name + " (checking each configuration first)", "configurations",
+               o.quiet);
+  std::mutex bar_mutex;
+  std::size_t checked = 0;
   auto worker = [&](int k) {
     try {
       // Checks are taken in index order and none starts after a refusal, so every check before
@@ -128,6 +133,8 @@ void sweep_check(const SweepFile& s, const SweepOptions& o) {
         result[i] = child_run(check_command(s, distinct[i], binary));
         ran[i] = 1;
         if (result[i].exit.code != 0) refused = true;
+        const std::lock_guard<std::mutex> lock(bar_mutex);
+        bar.update(static_cast<double>(++checked));
       }
     } catch (const std::exception& e) {
       errors[static_cast<std::size_t>(k)] = e.what();
@@ -138,6 +145,7 @@ void sweep_check(const SweepFile& s, const SweepOptions& o) {
   threads.reserve(static_cast<std::size_t>(jobs));
   for (int k = 0; k < jobs; ++k) threads.emplace_back(worker, k);
   for (auto& t : threads) t.join();
+  bar.finish();
   for (size_t i = 0; i < distinct.size(); ++i) {
     if (!ran[i] || result[i].exit.code == 0) continue;
     const RunSpec& r = distinct[i];
