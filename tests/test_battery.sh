@@ -533,4 +533,54 @@ holds 2 "$w" "" "command log $tmp/comments.csv:2: only comments or blank lines: 
 printf '[task]\npsi = 0.3\n' | iconv -t UTF-16 >"$tmp/u16.toml"
 holds 2 "$w" "" "$tmp/u16.toml:1: the file is UTF-16 or binary" -- "${spray[@]}" --check --config "$tmp/u16.toml"
 
+echo "--- 15. sixth round (issue 19): listings that load, one spelling per thing, messages that say what"
+# sabench config without an experiment says it is no config file; each experiment's listing loads.
+cases=$((cases + 1))
+"$sabench" config >"$tmp/all.toml" && "$sabench" config spray >"$tmp/spray_all.toml"
+if ! head -n 2 "$tmp/all.toml" | grep -qF "This text is not a config file" || ! grep -qF "sabench config grasp > grasp.toml" "$tmp/all.toml"; then
+  fail "sabench config without an experiment: no header saying how to get a config file"
+else echo "ok: sabench config without an experiment says to name one"; fi
+holds 0 "$w" "" -- "$sabench" spray --check --config "$tmp/spray_all.toml"
+"$sabench" config grasp >"$tmp/grasp_all.toml"
+holds 0 "$w" "" -- "$sabench" grasp --check --config "$tmp/grasp_all.toml"
+# An empty name: the camera's documented meaning (the free camera); a scene has none.
+holds 0 "$w" free.png -- "$sabench" render --scene spray --camera '' --width 32 --height 24 --out "$w/free.png"
+grep -qF "the free camera" "$tmp/stdout" || fail "render --camera '': $(cat "$tmp/stdout")"
+holds 2 "$w" "" "--scene: the path is empty" -- "$sabench" render --scene '' --width 32 --height 24 --out "$w/x.png"
+holds 2 "$w" "" "--out: '--' is no path" -- "${spray[@]}" --out --
+# merge: one shard given twice, by any spelling.
+ln -s "$tmp/sw" "$tmp/sw_link2"
+for again in "$tmp/sw" "$tmp/sw/" "$tmp/sw_link2"; do
+  holds 2 "$w" "" "merge: '$again' and '$tmp/sw' are the same directory: give each shard once" -- "$sabench" merge "$tmp/sw" "$again" --out "$w/m2"
+done
+# compare names what changed in a changed sweep.
+rm -rf "$tmp/R_changed" && cp -r "$R" "$tmp/R_changed"
+python3 - "$tmp/R_changed/tiny/sweep.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["hash"], j["text"] = "0", j["text"].replace('"operator.points" = 20', '"operator.points" = 30')
+json.dump(j, open(sys.argv[1], "w"))
+PY
+cases=$((cases + 1))
+"$sabench" compare "$tmp/F" "$tmp/R_changed" >"$tmp/cmp.out" 2>&1
+rc=$?
+if [ $rc -ne 1 ] || ! grep -qF "line 4 of the sweep file is '\"operator.points\" = 20' in the run, '\"operator.points\" = 30' in the reference" "$tmp/cmp.out"; then
+  fail "compare of a changed sweep: exit $rc"$'\n'"$(cat "$tmp/cmp.out")"
+else echo "ok: [1] compare of a changed sweep names the line that changed"; fi
+# Command-line messages: unexpected arguments in order, an empty one shown.
+holds 2 "$w" "" "spray: not expected: 'a' 'b' ''" -- "${spray[@]}" --check a b ''
+# A number out of range named as such (was "got string"), in --set and in a file.
+holds 2 "$w" "" "--set task.psi=1e999: the number 1e999 is out of range for a double" -- "${spray[@]}" --check --set task.psi=1e999
+holds 2 "$w" "" "--set run.trials=18446744073709551616: the integer 18446744073709551616 is out of range" -- "${spray[@]}" --check --set run.trials=18446744073709551616
+printf '[task]\npsi = 1e999\n' >"$tmp/huge_num.toml"
+holds 2 "$w" "" "$tmp/huge_num.toml:2: the number 1e999 is out of range for a double" -- "${spray[@]}" --check --config "$tmp/huge_num.toml"
+# A path key compared as a path: ./x.csv and x.csv are one file.
+(cd "$tmp" && holds 0 "$w" "" -- "$sabench" grasp --check --set operator.log=./log.csv --log log.csv) || failures=$((failures + 1))
+cases=$((cases + 1))
+holds 2 "$w" "" "--log $tmp/log.csv and --set operator.log=$tmp/other.csv give the key 'operator.log' two values" -- \
+  "$sabench" grasp --check --set "operator.log=$tmp/other.csv" --log "$tmp/log.csv"
+# An error about a very long path keeps its end: what went wrong.
+holds 1 "$w" "" "... (" "characters in all) ..." "/x': cannot create directory: File name too long" -- \
+  "$sabench" sweep "$tiny" --out "$w/$(printf 'd%.0s/' $(seq 1900))x"
+
 finish test_battery

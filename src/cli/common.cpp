@@ -132,6 +132,7 @@ CLI::Validator path_arg(bool output) {
   return CLI::Validator(
       [output](std::string& s) -> std::string {
         if (s.empty()) return "the path is empty: expected a " + std::string(output ? "path to write to" : "file");
+        if (s == "--") return "'--' is no path (the option's value is missing?): expected a path";
         const std::string head = "'" + s.substr(0, 40) + (s.size() > 40 ? "...'" : "'");
         if (s.size() > kPathMax)
           return "the path " + head + " is " + std::to_string(s.size()) + " characters long: expected at most " +

@@ -23,8 +23,15 @@ void mujoco_error(const char* msg) { throw sa::RuntimeError(std::string("MuJoCo:
 // The longest error line printed: every message names its key or file within it; this only keeps a
 // message that echoes a huge input readable.
 constexpr std::size_t kErrorMax = 2000;
-// An error's text as printed: hidden partial paths as the user's (util/output_dir.hpp), then cut.
-std::string shown(const char* what) { return sa::text_cut(sa::output_paths_shown(what), kErrorMax); }
+// An error's text as printed: hidden partial paths as the user's (util/output_dir.hpp), then cut in
+// the middle: the end says what went wrong (after a long path, "cannot create directory: ...").
+std::string shown(const char* what) {
+  const std::string s = sa::output_paths_shown(what);
+  if (s.size() <= kErrorMax) return sa::text_cut(s, kErrorMax);
+  constexpr std::size_t kTail = 300;
+  return sa::text_cut(s.substr(0, kErrorMax - kTail), kErrorMax) + " ... (" + std::to_string(s.size()) +
+         " characters in all) ... " + sa::text_cut(s.substr(s.size() - kTail), kTail);
+}
 
 void mujoco_warning(const char* msg) { std::fprintf(stderr, "sabench: MuJoCo warning: %s\n", msg); }
 
