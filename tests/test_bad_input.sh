@@ -50,7 +50,7 @@ expect 2 "--set task.psi=inf: key 'task.psi'" "value inf" -- "${spray[@]}" --set
 expect 2 "--set run.trials=0: key 'run.trials'" "value 0" -- "${spray[@]}" --set run.trials=0 --out "$out"
 expect 2 "run.repetitions" "renamed" "run.trials" -- "${spray[@]}" --set run.repetitions=3 --out "$out"
 expect 2 "--set run.trials=1.5: key 'run.trials'" "expected an integer >= 1 and <= 100000, got floating-point 1.5" -- "${spray[@]}" --set run.trials=1.5 --out "$out"
-expect 2 "--set run.dt=1e400: key 'run.dt'" "got string \"1e400\"" -- "${spray[@]}" --set run.dt=1e400 --out "$out"
+expect 2 "--set run.dt=1e400: key 'run.dt'" "the number 1e400 is out of range for a double" -- "${spray[@]}" --set run.dt=1e400 --out "$out"
 expect 2 "--set task.omega=[1,2]: key 'task.omega'" "expected an array of 3 numbers, each a non-negative number, got array [1.0, 2.0]" -- "${spray[@]}" --set 'task.omega=[1,2]' --out "$out"
 expect 2 "--set task.psi.x=3: unknown key 'task.psi.x' (did you mean task.psi?)" -- "${spray[@]}" --set task.psi.x=3 --out "$out"
 expect 2 "--set solver.backend=snopt: key 'solver.backend'" "expected one of ipopt, slsqp, got string \"snopt\"" -- "${spray[@]}" --set solver.backend=snopt --out "$out"

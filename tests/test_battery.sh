@@ -570,8 +570,8 @@ else echo "ok: [1] compare of a changed sweep names the line that changed"; fi
 # Command-line messages: unexpected arguments in order, an empty one shown.
 holds 2 "$w" "" "spray: not expected: 'a' 'b' ''" -- "${spray[@]}" --check a b ''
 # A number out of range named as such (was "got string"), in --set and in a file.
-holds 2 "$w" "" "--set task.psi=1e999: the number 1e999 is out of range for a double" -- "${spray[@]}" --check --set task.psi=1e999
-holds 2 "$w" "" "--set run.trials=18446744073709551616: the integer 18446744073709551616 is out of range" -- "${spray[@]}" --check --set run.trials=18446744073709551616
+holds 2 "$w" "" "--set task.psi=1e999: key 'task.psi': the number 1e999 is out of range for a double" -- "${spray[@]}" --check --set task.psi=1e999
+holds 2 "$w" "" "--set run.trials=18446744073709551616: key 'run.trials': the integer 18446744073709551616 is out of range" -- "${spray[@]}" --check --set run.trials=18446744073709551616
 printf '[task]\npsi = 1e999\n' >"$tmp/huge_num.toml"
 holds 2 "$w" "" "$tmp/huge_num.toml:2: the number 1e999 is out of range for a double" -- "${spray[@]}" --check --config "$tmp/huge_num.toml"
 # A path key compared as a path: ./x.csv and x.csv are one file.

@@ -312,7 +312,7 @@ void Config::set(const std::string& assignment) {
   }
   if (!is_toml) {  // a bare word: take it as a string
     if (const std::string range = number_out_of_range(text); !range.empty())
-      throw InputError("--set " + text_cut(assignment) + ": " + range);
+      throw InputError("--set " + text_cut(assignment) + ": key '" + key + "': " + range);
     if (!valid_utf8(text)) throw InputError("--set '" + text_cut(assignment) + "': the value is not valid UTF-8");
     parsed.insert_or_assign("v", text);
   }
