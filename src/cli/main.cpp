@@ -23,8 +23,15 @@ void mujoco_error(const char* msg) { throw sa::RuntimeError(std::string("MuJoCo:
 // The longest error line printed: every message names its key or file within it; this only keeps a
 // message that echoes a huge input readable.
 constexpr std::size_t kErrorMax = 2000;
-// An error's text as printed: hidden partial paths as the user's (util/output_dir.hpp), then cut.
-std::string shown(const char* what) { return sa::text_cut(sa::output_paths_shown(what), kErrorMax); }
+// An error's text as printed: hidden partial paths as the user's (util/output_dir.hpp), then cut in
+// the middle: the end says what went wrong (after a long path, "cannot create directory: ...").
+std::string shown(const char* what) {
+  const std::string s = sa::output_paths_shown(what);
+  if (s.size() <= kErrorMax) return sa::text_cut(s, kErrorMax);
+  constexpr std::size_t kTail = 300;
+  return sa::text_cut(s.substr(0, kErrorMax - kTail), kErrorMax) + " ... (" + std::to_string(s.size()) +
+         " characters in all) ... " + sa::text_cut(s.substr(s.size() - kTail), kTail);
+}
 
 void mujoco_warning(const char* msg) { std::fprintf(stderr, "sabench: MuJoCo warning: %s\n", msg); }
 
@@ -57,6 +64,15 @@ int main(int argc, char** argv) try {
     // --help and --version print as CLI11 does; a usage error is one line like every other error.
     if (e.get_exit_code() == 0) {
       code = app.exit(e);
+    } else if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+      // CLI11 lists the arguments in reverse and an empty one as nothing: in order, each quoted.
+      const CLI::App* at = &app;
+      for (const CLI::App* s : app.get_subcommands()) at = s;
+      std::string args;
+      for (const std::string& s : at->remaining()) args += (args.empty() ? "'" : " '") + s + "'";
+      std::fprintf(stderr, "sabench: error: %s: not expected: %s (see --help)\n",
+                   at == &app ? "sabench" : at->get_name().c_str(), shown(args.c_str()).c_str());
+      code = sa::kExitUsage;
     } else {
       std::fprintf(stderr, "sabench: error: %s (see --help)\n", shown(e.what()).c_str());
       code = sa::kExitUsage;
