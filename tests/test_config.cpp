@@ -302,7 +302,10 @@ TEST(Config, SetRejectsInvalidUtf8AndSeveralValues) {
   EXPECT_NE(error_of([&] { c.set("x=1\nw = 2"); }).find("expected a single value"), std::string::npos);
   c.set("name=caf\xc3\xa9");  // a valid bare UTF-8 word stays a string
   EXPECT_EQ(std::get<std::string>(c.entries().at("name").value), "caf\xc3\xa9");
-  c.set("s=1e400");  // not a TOML number: a bare string
+  // A number past a double's range is named as such, with its key (not read as a bare string).
+  EXPECT_NE(error_of([&] { c.set("s=1e400"); }).find("key 's': the number 1e400 is out of range for a double"),
+            std::string::npos);
+  c.set("s=\"1e400\"");  // quoted, it is the string
   EXPECT_EQ(std::get<std::string>(c.entries().at("s").value), "1e400");
 }
 
