@@ -334,6 +334,23 @@ TEST(Operator, MarginRuleBoundsTheSpeedTowardsASolid) {
 // on one it sees touching, not at all (issue 21: the noisy pilot's contacts beside obstacle_1
 // came from closing at tol_grasp / reaction with zero perceived clearance). Held off from the
 // point above the object for stall_time, it re-aims away from the solid, by tol_grasp.
+// Held on the way up after putting an askew grasp down (blending's policy pulling the tool back to
+// the grasp pose with alpha 0.5 against the operator's Fitts-slowed rise), the operator pushes the
+// stick fully after stall_time. Without it the two cancel and the trial runs out its time (the
+// expert, seed 9: 85 s at z 0.744 from t = 35 s).
+TEST(Operator, HeldOnTheWayUpItPushesTheStick) {
+  Config c;
+  for (const char* set : {"mode=\"blending\"", "blending.arbitration=\"margin\"", "operator.profile=\"expert\"",
+                          "task.objects=3", "render.enabled=false"})
+    c.set(set);
+  Settings s = experiment_settings("grasp", c);
+  const auto g = grasp_setup(s);
+  GraspTrial t(*g, s, 9);
+  const TrialResult r = t.run(1, 9);
+  EXPECT_TRUE(r.completed);
+  EXPECT_LT(r.completion_time, 60.0);
+}
+
 TEST(Operator, OverTheTargetItNeverClosesOnASolidItSeesTouching) {
   ModelFixture f;
   OperatorParams p = quiet_params();  // margin 2 cm, perceived clearance exact

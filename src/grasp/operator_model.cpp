@@ -73,7 +73,7 @@ void operator_keys(KeyVisitor& v, OperatorParams& p) {
   v.number(p.stall_time,
            {"operator.stall_time", "s",
             "coming down to an object or over it, how long the operator goes on without getting closer before "
-            "it re-aims (assumed)"},
+            "it re-aims and pushes the stick fully (assumed)"},
            kPositive);
   v.choice(p.told,
            {"operator.told", "",
@@ -185,11 +185,12 @@ Vec3 OperatorModel::perceived_object(const OperatorView& v, int k) {
 
 Vec3 OperatorModel::velocity_to(const Vec3& from, const Vec3& goal, double room, const Vec3& n, bool grasp) const {
   Vec3 v = k_fitts_ * (goal - from);
+  if (push_ && v.norm() > 0) v *= p_.v_max / v.norm();  // held off: the stick pushed fully towards the goal
   // Steering law in its local form, v = W_eff / tau over a tunnel W_eff = 2 room wide, with a
   // creep speed of a tenth of v_max so the operator never stalls. At a grasp the tunnel is at
   // least the grasp's tolerance wide: the grasp itself brings the fingers near the neighbours.
   const double tunnel = grasp ? std::max(room, p_.tol_grasp) : room;
-  const double cap = std::min(p_.v_max, std::max(0.1 * p_.v_max, 2 * tunnel / p_.tau));
+  const double cap = push_ ? p_.v_max : std::min(p_.v_max, std::max(0.1 * p_.v_max, 2 * tunnel / p_.tau));
   const double s = v.norm();
   if (s > cap) v *= cap / s;
   // Its reaction: towards the solid no faster than it can stop within room after it reacts (the
@@ -355,6 +356,7 @@ double OperatorModel::perceive(const OperatorView& view) {
 void OperatorModel::enter(Phase ph, double t) {
   phase_ = ph;
   phase_t0_ = t;
+  push_ = false;
   best_e_ = INFINITY;
   best_t_ = t;
 }
@@ -418,10 +420,17 @@ OperatorModel::Motion OperatorModel::approach(const OperatorView& view, const Ve
   const bool near = e.head<2>().norm() < route_.side;
   // After putting an askew grasp down it first rises straight up from it, the open fingers clear
   // of its neighbours, and aims again from above.
-  if (rise_ && tcp.z() > goal.z() - p_.tol_coarse) rise_ = false;
+  if (rise_ && tcp.z() > goal.z() - p_.tol_coarse) {
+    rise_ = push_ = false;
+    best_e_ = INFINITY;
+    best_t_ = view.t;
+  }
   const Vec3 to = rise_ ? Vec3(tcp.x(), tcp.y(), goal.z()) : route_to(view, tcp, goal, route_.depth, -1);
   Motion m{velocity_to(tcp, to, room, view.clearance_n, near), yaw_to(view)};
-  if (rise_) return m;
+  if (rise_) {  // held on the way up for stall_time (an assistance pulling it back down): it pushes
+    if (held_off((to - tcp).norm(), view.t)) push_ = true;
+    return m;
+  }
   // Above the object is above it at any height up to the approach point's: a tool that is already
   // lower (brought there by the assistance, or by a failed grasp) comes down from where it is.
   if (e.head<2>().norm() < grasp_tolerance(view) + capture() && e.z() > -p_.tol_coarse && yaw_aligned()) {
@@ -431,8 +440,12 @@ OperatorModel::Motion OperatorModel::approach(const OperatorView& view, const Ve
     best_t_ = view.t;
   } else if (held_off(e.norm(), view.t)) {
     // Over the target it does not close on a neighbour it perceives: held off from the point above
-    // the object for stall_time, it re-aims away from the nearest solid, as coming down.
+    // the object for stall_time, it re-aims away from the nearest solid, as coming down, and
+    // pushes the stick fully towards its goal (the robot holds it back: neither the Fitts slowing
+    // nor its caution near the tunnel's walls sets its speed; its reaction still bounds closing on
+    // a solid) until it comes down again.
     re_aim(view.clearance_n);
+    push_ = true;
     best_e_ = INFINITY;
     best_t_ = view.t;
   }

@@ -274,7 +274,8 @@ class OperatorModel {
   double rho_ = 0, m_req_ = 0, c_perc_ = 0;
   Vec3 tcp_last_ = Vec3::Zero();
   double best_e_ = INFINITY, best_t_ = 0;  // the descent's closest to its goal so far, and when
-  double speed_ = 0;                       // m/s, the tool's, last cycle
+  bool push_ = false;  // held off over the target: it pushes the stick past the steering law's speed
+  double speed_ = 0;   // m/s, the tool's, last cycle
   bool close_ = false;
   int approaches_ = 0;
   double gamma_ = 1;

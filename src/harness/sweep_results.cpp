@@ -200,13 +200,12 @@ nlohmann::json machine_contexts(const RunsTable& t) {
   return contexts;
 }
 
-
 // Indented JSON with every leaf (an object or array of scalars only, e.g. one metric's
 // {"mean", "n", ...}) on one line: summaries are the bulk of a reference, and one line a metric
 // keeps them small and their diffs readable.
 void json_dump_lines(const nlohmann::json& j, int depth, std::string& out) {
-  const bool leaf = j.is_primitive() ||
-                    std::none_of(j.begin(), j.end(), [](const nlohmann::json& v) { return v.is_structured(); });
+  const bool leaf =
+      j.is_primitive() || std::none_of(j.begin(), j.end(), [](const nlohmann::json& v) { return v.is_structured(); });
   if (leaf || j.empty()) {
     out += j.dump();
     return;
