@@ -582,5 +582,11 @@ holds 2 "$w" "" "--log $tmp/log.csv and --set operator.log=$tmp/other.csv give t
 # An error about a very long path keeps its end: what went wrong.
 holds 1 "$w" "" "... (" "characters in all) ..." "/x': cannot create directory: File name too long" -- \
   "$sabench" sweep "$tiny" --out "$w/$(printf 'd%.0s/' $(seq 1900))x"
+# A file path with a trailing slash names a directory: refused, nothing written (was: w.png written).
+holds 2 "$w" "" "--out '$w/w.png/': ends in '/', which names a directory: expected a file path" -- \
+  "$sabench" render --scene spray --width 32 --height 24 --out "$w/w.png/"
+# An option before the subcommand is named (was: "A subcommand is required").
+holds 2 "$w" "" "'--bogus' is not an option of sabench itself (only --help and --version): expected a subcommand first" -- \
+  "$sabench" --bogus
 
 finish test_battery

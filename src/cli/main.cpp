@@ -59,6 +59,11 @@ int main(int argc, char** argv) try {
       throw sa::InputError("'" + std::string(argv[1]) + "' is not a subcommand" + sa::did_you_mean(argv[1], names) +
                            ": expected one of " + sa::join(names));
     }
+    // An option before any subcommand: sabench itself has only --help and --version.
+    const std::string first = argc > 1 ? argv[1] : "";
+    if (!first.empty() && first[0] == '-' && first != "-h" && first != "--help" && first != "--version")
+      throw sa::InputError("'" + first + "' is not an option of sabench itself (only --help and --version): " +
+                           "expected a subcommand first, one of " + sa::join(names));
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version print as CLI11 does; a usage error is one line like every other error.

@@ -498,6 +498,7 @@ void output_dir_check(const std::string& dir, OutputKind kind) {
 void output_file_check(const std::string& path, const FileFormat& f, const std::string& option) {
   const std::string what = option + " '" + path + "'";
   if (path.empty()) throw InputError(option + " '': expected a file path");
+  if (path.back() == '/') throw InputError(what + ": ends in '/', which names a directory: expected a file path");
   const fs::path p = normal_path(path);
   output_refuse_reference(path, what);
   output_refuse_result(path, what);
