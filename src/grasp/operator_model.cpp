@@ -357,6 +357,10 @@ void OperatorModel::enter(Phase ph, double t) {
   phase_ = ph;
   phase_t0_ = t;
   push_ = false;
+  held_off_reset(t);
+}
+
+void OperatorModel::held_off_reset(double t) {
   best_e_ = INFINITY;
   best_t_ = t;
 }
@@ -422,8 +426,7 @@ OperatorModel::Motion OperatorModel::approach(const OperatorView& view, const Ve
   // of its neighbours, and aims again from above.
   if (rise_ && tcp.z() > goal.z() - p_.tol_coarse) {
     rise_ = push_ = false;
-    best_e_ = INFINITY;
-    best_t_ = view.t;
+    held_off_reset(view.t);
   }
   const Vec3 to = rise_ ? Vec3(tcp.x(), tcp.y(), goal.z()) : route_to(view, tcp, goal, route_.depth, -1);
   Motion m{velocity_to(tcp, to, room, view.clearance_n, near), yaw_to(view)};
@@ -436,8 +439,7 @@ OperatorModel::Motion OperatorModel::approach(const OperatorView& view, const Ve
   if (e.head<2>().norm() < grasp_tolerance(view) + capture() && e.z() > -p_.tol_coarse && yaw_aligned()) {
     enter(Phase::Descend, view.t);
   } else if (!near) {
-    best_e_ = INFINITY;
-    best_t_ = view.t;
+    held_off_reset(view.t);
   } else if (held_off(e.norm(), view.t)) {
     // Over the target it does not close on a neighbour it perceives: held off from the point above
     // the object for stall_time, it re-aims away from the nearest solid, as coming down, and
@@ -446,8 +448,7 @@ OperatorModel::Motion OperatorModel::approach(const OperatorView& view, const Ve
     // a solid) until it comes down again.
     re_aim(view.clearance_n);
     push_ = true;
-    best_e_ = INFINITY;
-    best_t_ = view.t;
+    held_off_reset(view.t);
   }
   return m;
 }

@@ -245,6 +245,7 @@ class OperatorModel {
   bool fell_off(const OperatorView& view, const Vec3& obj);
   // Coming to its goal (d from it, m) at t: no closer by tol_fine for stall_time.
   bool held_off(double d, double t);
+  void held_off_reset(double t);  // the held-off clock from now, no best distance yet
   void re_aim(const Vec3& n);
 
   OperatorParams p_;

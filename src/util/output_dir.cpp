@@ -376,14 +376,23 @@ void output_refuse_reference(const std::string& path, const std::string& what) {
                      "): nothing is written into it but by sabench compare --update; give another path");
 }
 
-std::string result_holding(const std::string& path) {
-  const fs::path p = path_real(path);
-  std::vector<std::string> names;
-  for (fs::path a = p.parent_path(); !a.empty(); a = a.parent_path()) {
-    if (manifest_names(a, names) || legacy_result(a)) return a.string();
+namespace {
+
+// The nearest folder above path (its real path) that is(folder) says holds it, or "".
+template <class Is>
+std::string ancestor_holding(const std::string& path, Is is) {
+  for (fs::path a = fs::path(path_real(path)).parent_path(); !a.empty(); a = a.parent_path()) {
+    if (is(a)) return a.string();
     if (a == a.root_path()) return "";
   }
   return "";
+}
+
+}  // namespace
+
+std::string result_holding(const std::string& path) {
+  std::vector<std::string> names;
+  return ancestor_holding(path, [&](const fs::path& a) { return manifest_names(a, names) || legacy_result(a); });
 }
 
 void output_refuse_result(const std::string& path, const std::string& what) {
@@ -402,12 +411,7 @@ std::string path_inside(const std::string& dir, const std::string& path) {
 }
 
 std::string sweep_holding(const std::string& path) {
-  const fs::path p = path_real(path);
-  for (fs::path a = p.parent_path(); !a.empty(); a = a.parent_path()) {
-    if (regular_file(a / "sweep.json")) return a.string();
-    if (a == a.root_path()) return "";
-  }
-  return "";
+  return ancestor_holding(path, [](const fs::path& a) { return regular_file(a / "sweep.json"); });
 }
 
 namespace {
