@@ -382,11 +382,46 @@ TEST(Operator, OverTheTargetItNeverClosesOnASolidItSeesTouching) {
   EXPECT_NEAR((b1 - b0).x(), 0.0, 1e-9);
 }
 
+// Down beside the object with the open fingers, the operator sees how it sits between them
+// (judged against the fingers: no depth bias) and closes only within tol_askew of the gripper's
+// axis: a depth bias that puts its aim beyond it is corrected by what it saw before it closes.
+// Fails on a model that closes wherever its biased aim brought the fingers.
+TEST(Operator, DownBesideTheObjectItClosesOnlyNearTheAxis) {
+  ModelFixture f;
+  OperatorParams p = quiet_params();
+  p.delay = 0;
+  p.sigma_lateral = 0;
+  p.sigma_depth = 0.03;
+  const double dt = 0.02;
+  const Vec3 w(-1, 0, -1);
+  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  // The first seed whose bias puts the aim more than 1.5 tol_askew off the object's axis.
+  std::uint64_t seed = 1;
+  while (
+      OperatorModel(p, f.scene, {0}, dt, seed, AssistanceMeasure{}, w, 0, {}, false).object_bias(0).head<2>().norm() <
+      1.5 * p.tol_askew)
+    ++seed;
+  OperatorModel m(p, f.scene, {0}, dt, seed, AssistanceMeasure{}, w, 0, {}, false);
+  const Vec3 bias = m.object_bias(0);
+  f.view.tcp = f.view.objects[0] + bias + Vec3(0, 0, p.approach_height);
+  int n = 0;
+  while (m.phase() != OperatorModel::Phase::Close && n++ < 3000) {
+    f.view.t += dt;
+    f.view.tcp += m.step(f.view).stick * p.v_max * dt;
+  }
+  ASSERT_EQ(m.phase(), OperatorModel::Phase::Close);
+  EXPECT_LE((f.view.objects[0] - f.view.tcp).head<2>().norm(), p.tol_askew);
+  // Its aim corrected by what it saw (no look noise here: exactly), the depth left as it was.
+  EXPECT_LT(m.object_bias(0).head<2>().norm(), 1e-9);
+  EXPECT_NEAR(m.object_bias(0).z(), bias.z(), 1e-12);
+}
+
 // A grasp seen askew after lifting (the held object's offset from the gripper's axis beyond
-// tol_askew, judged against the fingers: no depth bias): the operator puts it down where it closed,
-// still holding it, opens, rises straight up and grasps again, its aim corrected by the offset it
-// saw, so that the second grasp is on the object's axis and carried. The robot follows the
-// commands exactly here (no delay, no noise, no dead zone); the object is held rigidly.
+// tol_askew, judged against the fingers: no depth bias; here the closing fingers pushed it off the
+// axis): the operator puts it down where it closed, still holding it, opens, rises straight up and
+// grasps again, its aim corrected by the offset it saw, so that the second grasp is on the
+// object's axis and carried. The robot follows the commands exactly here (no delay, no noise, no
+// dead zone); the object is held rigidly.
 TEST(Operator, AskewGraspIsPutDownAndGraspedAgainWithTheAimCorrected) {
   ModelFixture f;
   OperatorParams p = quiet_params();
@@ -406,7 +441,7 @@ TEST(Operator, AskewGraspIsPutDownAndGraspedAgainWithTheAimCorrected) {
   const Vec3 bias = m.object_bias(0), obj0 = f.view.objects[0];
   f.view.tcp = obj0 + bias + Vec3(0, 0, p.approach_height);
   Vec3 hold = Vec3::Zero();  // the object's offset from the tcp while held
-  bool held = false;
+  bool held = false, pushed = false;
   using Ph = OperatorModel::Phase;
   const auto cycle = [&]() {
     f.view.t += dt;
@@ -419,6 +454,10 @@ TEST(Operator, AskewGraspIsPutDownAndGraspedAgainWithTheAimCorrected) {
     }
     if (!c.grip) held = false;
     if (held) f.view.objects[0] = f.view.tcp + hold;
+    if (m.phase() == Ph::Close && !pushed) {  // the first closing pushes the object sideways
+      pushed = true;
+      f.view.objects[0] += Vec3(0, 1.5 * p.tol_askew, 0);
+    }
     return c;
   };
   int n = 0;

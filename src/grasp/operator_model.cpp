@@ -471,6 +471,18 @@ OperatorModel::Motion OperatorModel::descend(const OperatorView& view, const Vec
   const Vec3 e = goal - tcp;
   const double d = std::hypot(std::max(0.0, e.head<2>().norm() - capture()), e.z());
   if (d < grasp_tolerance(view) && yaw_aligned()) {
+    // The open fingers are down beside the object: it sees how the object sits between them, as
+    // after the lift (relative, no depth bias). Off the gripper's axis by more than tol_askew, it
+    // does not close but corrects its aim by what it saw and goes on: a person does not close on
+    // an object it sees against one finger (the grasp would push it over or hold it askew).
+    Vec3 seen = view.objects[target_] - view.tcp;
+    seen.z() = 0;
+    if (seen.norm() > p_.tol_askew) {
+      Vec3 off = obj - (tcp + seen);
+      off.z() = 0;
+      bias_[static_cast<std::size_t>(target_)] -= off;
+      return m;
+    }
     enter(Phase::Close, view.t);
     ++attempts_;
     ++attempts_total_;

@@ -20,8 +20,11 @@
 //     tol_coarse), next; through the order, it looks over the table once more and goes again for
 //     any object not in the bin (a drop that did not land) it has not given up on. Above an object
 //     is above it at any height up to the approach point's: from lower it comes down from there.
-//     Lifted, it sees the held object's offset from the gripper's axis (against the fingers beside
-//     it: no depth bias, the look's noise only); beyond tol_askew it puts the object down where it
+//     Down beside the object with the open fingers, it sees how the object sits between them
+//     (relative, against the fingers: no depth bias, the look's noise only) and closes only within
+//     tol_askew of the gripper's axis; beyond it, it corrects its aim by what it saw and goes on.
+//     Lifted, it sees the held object's offset from the axis the same way (an object the closing
+//     fingers pushed); beyond tol_askew it puts the object down where it
 //     closed, opens, rises straight up and grasps again, its aim at that object corrected by the
 //     offset it saw (on the last attempt it carries it as it is).
 //  3. Speed. Alignment by Fitts' law, closed loop: v = k e with k = ln 2 / b (an exponential
