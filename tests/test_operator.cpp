@@ -416,6 +416,42 @@ TEST(Operator, DownBesideTheObjectItClosesOnlyNearTheAxis) {
   EXPECT_NEAR(m.object_bias(0).z(), bias.z(), 1e-12);
 }
 
+// Down at the grasp's height and held off the object's centre for stall_time (a solid it sees
+// touching on the side of its goal), the operator closes where it is when it sees the object
+// between the fingers within tol_askew, the offset it accepts of a held object; farther off it
+// re-aims from above. Fails on a model that always re-aims (it fought its own centring for 80 s
+// beside obstacle_1).
+TEST(Operator, HeldOffBesideTheObjectItClosesWithinTheAskewTolerance) {
+  ModelFixture f;
+  OperatorParams p = quiet_params();
+  p.delay = 0;
+  p.sigma_lateral = p.sigma_depth = 0;
+  const double dt = 0.02;
+  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  const Vec3 obj = f.view.objects[0];
+  OperatorRoute route;
+  route.side = 0.08;
+  using Ph = OperatorModel::Phase;
+  const auto phase_after = [&](double offset) {
+    OperatorModel m(p, f.scene, {0}, dt, 1, AssistanceMeasure{}, Vec3(-1, 0, 0), 0, route, false);
+    f.view.tcp = obj + Vec3(0, 0, p.approach_height);
+    f.view.clearance = 1.0;
+    f.view.t = 0;
+    for (int i = 0; i < 50 && m.phase() != Ph::Descend; ++i, f.view.t += dt) m.step(f.view);
+    EXPECT_EQ(m.phase(), Ph::Descend);
+    // Held (the robot does not move) at the grasp's height, offset in +x, a solid seen touching
+    // on the -x side.
+    f.view.tcp = obj + Vec3(offset, 0, p.grasp_offset);
+    f.view.clearance = 0;
+    f.view.clearance_n = Vec3::UnitX();
+    for (int i = 0; i < static_cast<int>((p.stall_time + 0.5) / dt) && m.phase() == Ph::Descend; ++i, f.view.t += dt)
+      m.step(f.view);
+    return m.phase();
+  };
+  EXPECT_EQ(phase_after(0.75 * p.tol_askew), Ph::Close);
+  EXPECT_EQ(phase_after(1.5 * p.tol_askew), Ph::Approach);
+}
+
 // A grasp seen askew after lifting (the held object's offset from the gripper's axis beyond
 // tol_askew, judged against the fingers: no depth bias; here the closing fingers pushed it off the
 // axis): the operator puts it down where it closed, still holding it, opens, rises straight up and

@@ -470,28 +470,42 @@ OperatorModel::Motion OperatorModel::descend(const OperatorView& view, const Vec
   Motion m{velocity_to(tcp, goal, room, view.clearance_n, true), yaw_to(view)};
   const Vec3 e = goal - tcp;
   const double d = std::hypot(std::max(0.0, e.head<2>().norm() - capture()), e.z());
+  // Down beside the object it sees how the object sits between the open fingers, as after the
+  // lift (relative, no depth bias).
+  Vec3 seen = view.objects[target_] - view.tcp;
+  seen.z() = 0;
+  const auto close = [&] {
+    enter(Phase::Close, view.t);
+    ++attempts_;
+    ++attempts_total_;
+  };
   if (d < grasp_tolerance(view) && yaw_aligned()) {
-    // The open fingers are down beside the object: it sees how the object sits between them, as
-    // after the lift (relative, no depth bias). Off the gripper's axis by more than tol_askew, it
-    // does not close but corrects its aim by what it saw and goes on: a person does not close on
-    // an object it sees against one finger (the grasp would push it over or hold it askew).
-    Vec3 seen = view.objects[target_] - view.tcp;
-    seen.z() = 0;
-    if (seen.norm() > p_.tol_askew) {
+    // Off the gripper's axis by more than tol_askew it does not close but corrects its aim by what
+    // it saw and goes on: a person does not close on an object it sees against one finger (the
+    // grasp would push it over or hold it askew). Once an attempt: corrected and then held off
+    // the centre by a solid it sees touching (the re-aim moves it away again), it closes where the
+    // grasp tolerance lets it, and the look after the lift judges the grasp (an aim corrected on
+    // every look fought the re-aim for 80 s).
+    if (seen.norm() > p_.tol_askew && centred_at_ != attempts_total_) {
+      centred_at_ = attempts_total_;
       Vec3 off = obj - (tcp + seen);
       off.z() = 0;
       bias_[static_cast<std::size_t>(target_)] -= off;
       return m;
     }
-    enter(Phase::Close, view.t);
-    ++attempts_;
-    ++attempts_total_;
+    close();
   } else if (held_off(d, view.t)) {
     // No closer for stall_time: something holds the tool off where it aims (a solid beside a
-    // misjudged object, or the assistance keeping it clear of one). A person re-aims: back above
-    // the object, the aim moved away from the nearest solid.
-    re_aim(view.clearance_n);
-    enter(Phase::Approach, view.t);
+    // misjudged object, or the assistance keeping it clear of one). Down at the grasp's height
+    // with the object between the fingers within tol_askew (the offset it accepts of a held
+    // object), it closes there; else it re-aims: back above the object, the aim moved away from
+    // the nearest solid.
+    if (std::abs(e.z()) < grasp_tolerance(view) && seen.norm() <= p_.tol_askew && yaw_aligned()) {
+      close();
+    } else {
+      re_aim(view.clearance_n);
+      enter(Phase::Approach, view.t);
+    }
   }
   return m;
 }

@@ -22,7 +22,9 @@
 //     is above it at any height up to the approach point's: from lower it comes down from there.
 //     Down beside the object with the open fingers, it sees how the object sits between them
 //     (relative, against the fingers: no depth bias, the look's noise only) and closes only within
-//     tol_askew of the gripper's axis; beyond it, it corrects its aim by what it saw and goes on.
+//     tol_askew of the gripper's axis; beyond it, it corrects its aim by what it saw (once an
+//     attempt) and goes on. Held off there for stall_time with the object within tol_askew, it
+//     closes where it is.
 //     Lifted, it sees the held object's offset from the axis the same way (an object the closing
 //     fingers pushed); beyond tol_askew it puts the object down where it
 //     closed, opens, rises straight up and grasps again, its aim at that object corrected by the
@@ -270,6 +272,7 @@ class OperatorModel {
   Vec3 hold_xy_ = Vec3::Zero();
   Vec3 drop_ = Vec3::Zero();  // where over the bin this object is released
   int attempts_ = 0, attempts_total_ = 0, failures_ = 0;
+  int centred_at_ = -1;  // attempts_total_ when it last corrected its aim before closing
   bool grip_ = false;
   bool put_down_ = false;  // putting an askew grasp down again (Descend, then Release)
   bool rise_ = false;      // after it: straight up to the approach height first
