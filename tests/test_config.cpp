@@ -357,6 +357,25 @@ TEST(Config, SyntaxErrorNamesLine) {
   EXPECT_NE(error_of([&] { Config::load(path); }).find(path + ":2: TOML syntax error"), std::string::npos);
 }
 
+// toml++ quotes a number out of range without its sign and underscores: it is shown as written,
+// with the key it was given to (in a table, an inline table, a multi-line array).
+TEST(Config, ANumberOutOfRangeIsShownAsWrittenWithItsKey) {
+  const auto err = [](const std::string& name, const std::string& text) {
+    const std::string path = write_temp(name, text);
+    return error_of([&] { Config::load(path); });
+  };
+  EXPECT_NE(
+      err("sa_cfg_r1.toml", "[task]\npsi = -1e999\n").find(":2: key 'task.psi': the number -1e999 is out of range"),
+      std::string::npos);
+  EXPECT_NE(err("sa_cfg_r2.toml", "task = {psi = -1_0e999}\n").find(":1: key 'task.psi': the number -1_0e999 is"),
+            std::string::npos);
+  EXPECT_NE(
+      err("sa_cfg_r3.toml", "[operator]\nstart = [0,\n  +1e999]\n").find(":3: key 'operator.start': the number +1e999"),
+      std::string::npos);
+  EXPECT_NE(err("sa_cfg_r4.toml", "run.trials = -99999999999999999999\n").find("key 'run.trials': the integer -9999"),
+            std::string::npos);
+}
+
 TEST(Config, MalformedSet) {
   Config c;
   EXPECT_NE(error_of([&] { c.set("novalue"); }).find("expected key=value"), std::string::npos);

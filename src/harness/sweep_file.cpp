@@ -166,8 +166,9 @@ toml::table sweep_toml(const std::string& path) {
   try {
     return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) +
-                     ": TOML syntax error: " + std::string(e.description()));
+    throw InputError(
+        path + ":" + std::to_string(e.source().begin.line) + ": " +
+        toml_error_what(text, e.source().begin.line, e.source().begin.column, std::string(e.description())));
   }
 }
 

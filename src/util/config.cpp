@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -49,6 +50,50 @@ std::string number_out_of_range(const std::string& t) {
   return "";  // an underflow is read as 0 or a subnormal, as TOML reads it
 }
 
+// The dotted key whose value (or an element of it) begins at line:column in n, or "".
+std::string key_at(const toml::node& n, const std::string& key, std::uint32_t line, std::uint32_t column) {
+  if (n.source().begin.line == line && n.source().begin.column == column) return key;
+  const auto in = [&](const auto& child, const std::string& k) { return key_at(child, k, line, column); };
+  if (const toml::table* t = n.as_table())
+    for (const auto& [k, v] : *t)
+      if (std::string found = in(v, key.empty() ? std::string(k.str()) : key + "." + std::string(k.str()));
+          !found.empty())
+        return found;
+  if (const toml::array* a = n.as_array())
+    for (const auto& e : *a)
+      if (!in(e, key).empty()) return key;
+  return "";
+}
+
+}  // namespace
+
+std::string toml_error_what(const std::string& text, std::uint32_t line, std::uint32_t column,
+                            const std::string& description) {
+  const std::string syntax = "TOML syntax error: " + description;
+  // toml++ quotes a number out of range without its sign and underscores, and stops after it
+  // (column is one past it): the number as written is read back from the text.
+  std::size_t b = 0;
+  for (std::uint32_t l = 1; l < line && b != std::string::npos; ++l) b = text.find('\n', b) + 1;
+  if (b == 0 && line > 1) return syntax;
+  const std::size_t end = b + (column > 1 ? column - 1 : 0);
+  if (end > text.size()) return syntax;
+  std::size_t start = end;
+  while (start > b && std::strchr("+-0123456789_.eE", text[start - 1]) && text[start - 1] != '\0') --start;
+  const std::string written = text.substr(start, end - start);
+  const std::string range = number_out_of_range(written);
+  if (range.empty()) return syntax;
+  // Its key: the document parsed again with the number as 0 (same columns), the node found there.
+  std::string zeroed = text;
+  zeroed.replace(start, written.size(), "0" + std::string(written.size() - 1, ' '));
+  std::string key;
+  try {
+    const toml::table t = toml::parse(zeroed);
+    key = key_at(t, "", line, static_cast<std::uint32_t>(start - b + 1));
+  } catch (const toml::parse_error&) {  // another error further on: the number alone is named
+  }
+  return (key.empty() ? "" : "key '" + key + "': ") + range;
+}
+
 // Well-formed UTF-8 (no overlongs, surrogates or code points past U+10FFFF), as JSON needs: the
 // TOML parser checks its own input, but a bare --set word is not parsed, and one invalid byte in
 // it made the effective config, and so metrics.json, unwritable at the end of a run (found by
@@ -82,8 +127,6 @@ bool valid_utf8(const std::string& s) {
   }
   return true;
 }
-
-}  // namespace
 
 // toml++ 3.3.0 (Debian bookworm) runs into __builtin_unreachable, undefined behaviour, when its
 // whitespace test meets most non-ASCII characters: anywhere outside a string or comment, after a
@@ -278,12 +321,9 @@ Config Config::load(const std::string& path) {
   try {
     root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    const std::string d(e.description());
-    const auto q = d.find('\'');
-    const std::string range =
-        q == std::string::npos ? "" : number_out_of_range(d.substr(q + 1, d.find('\'', q + 1) - q - 1));
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) +
-                     (range.empty() ? ": TOML syntax error: " + d : ": " + range));
+    throw InputError(
+        path + ":" + std::to_string(e.source().begin.line) + ": " +
+        toml_error_what(text, e.source().begin.line, e.source().begin.column, std::string(e.description())));
   }
   Config c;
   flatten(

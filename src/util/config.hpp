@@ -9,6 +9,7 @@
 //             default). Params structs are filled from it; the effective configuration, defaults
 //             included, is written next to the results.
 // Errors name the file and line (or the --set string), the key, the bad value and what was expected.
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
@@ -94,6 +95,10 @@ nlohmann::json schema_json(const Schema& s);
 nlohmann::json value_json(const Value& v);
 Value value_from_json(const nlohmann::json& j, const std::string& what);
 
+// Well-formed UTF-8 (no overlongs, surrogates or code points past U+10FFFF), as JSON needs: a
+// --set value and a path sabench records (in a run record, sweep.json) must be.
+bool valid_utf8(const std::string& s);
+
 // toml++ 3.3.0 (Debian bookworm) reaches undefined behaviour (__builtin_unreachable) on some
 // invalid documents (non-ASCII text where TOML has none). toml_unsafe_line: 0 if text is safe to
 // parse, else the line of the first byte that would reach it. toml_refuse_unsafe: throws InputError
@@ -104,5 +109,12 @@ Value value_from_json(const nlohmann::json& j, const std::string& what);
 inline constexpr int kTomlMaxDepth = 32;
 int toml_unsafe_line(const std::string& s, std::string* why = nullptr);
 void toml_refuse_unsafe(const std::string& text, const std::string& path);
+
+// What a TOML parse error at line:column of text (toml++'s position and description) says, after
+// "PATH:LINE: ": a number no double or 64-bit integer holds as written (sign and underscores,
+// which toml++ drops) with its key ("key 'task.psi': the number -1e999 is out of range ..."), else
+// "TOML syntax error: DESCRIPTION". Every TOML file reader (Config::load, sweep files) uses it.
+std::string toml_error_what(const std::string& text, std::uint32_t line, std::uint32_t column,
+                            const std::string& description);
 
 }  // namespace sa
