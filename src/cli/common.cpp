@@ -133,22 +133,19 @@ CLI::Validator path_arg(bool output) {
       [output](std::string& s) -> std::string {
         if (s.empty()) return "the path is empty: expected a " + std::string(output ? "path to write to" : "file");
         if (s == "--") return "'--' is no path (the option's value is missing?): expected a path";
+        if (s[0] == '-')
+          return "'" + text_cut(s, 40) + "' begins with '-' (another option, or the value missing?): give a path " +
+                 "that does not, e.g. './" + text_cut(s, 40) + "'";
+        if (output) return "";  // output_path_check
+        if (!valid_utf8(s)) return "the path '" + text_cut(s, 40) + "' is not valid UTF-8: expected a UTF-8 path";
         const std::string head = "'" + s.substr(0, 40) + (s.size() > 40 ? "...'" : "'");
         if (s.size() > kPathMax)
           return "the path " + head + " is " + std::to_string(s.size()) + " characters long: expected at most " +
                  std::to_string(kPathMax);
-        const std::filesystem::path p(s);
-        std::string last;
-        for (const auto& part : p) {
-          if (part.empty()) continue;
-          last = part.string();
-          if (last.size() > 255)
-            return "the path " + head + " has a component of " + std::to_string(last.size()) +
-                   " characters: a file name has at most 255";
-        }
-        if (output && last.size() > 238)
-          return "the path " + head + " ends in a name of " + std::to_string(last.size()) +
-                 " characters: expected at most 238 (sabench adds up to 17 for its temporary siblings)";
+        for (const auto& part : std::filesystem::path(s))
+          if (part.string().size() > kNameMax)
+            return "the path " + head + " has a component of " + std::to_string(part.string().size()) +
+                   " characters: a file name has at most " + std::to_string(kNameMax);
         return "";
       },
       output ? "PATH" : "FILE");

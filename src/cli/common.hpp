@@ -45,10 +45,9 @@ void shorthand_set(RunOptions& o, std::size_t given, const std::string& flag, co
                    bool path = false);
 
 // Validators with plain messages, for CLI11's ->check().
-// A path: not empty, at most kPathMax characters, no component longer than 255 (the longest name
-// a file system takes); output: the last component at most 238, as sabench adds up to 17
-// characters for its hidden siblings (".NAME.partial-PID").
-inline constexpr std::size_t kPathMax = 3840;  // PATH_MAX 4096 less room for the files inside
+// A path: not empty, not beginning with '-' (an option's name, or "--": the value missing); a file to read: at most
+// kPathMax characters, no name longer than kNameMax (util/output_dir.hpp). An output path's length is checked where
+// every output path is, made absolute (output_path_check).
 CLI::Validator path_arg(bool output);
 // An existing regular file (not a directory, FIFO or device: reading those would block or fail).
 CLI::Validator regular_file_arg();

@@ -73,9 +73,15 @@ EpisodeVideo::EpisodeVideo(const std::string& out_dir, const std::string& path, 
   if (p.width % 2 || p.height % 2)
     throw InputError("--video: render.width x render.height = " + std::to_string(p.width) + "x" +
                      std::to_string(p.height) + ": a video needs an even width and height");
-  if (const std::string in = video_inside(out_dir, path); in.empty()) output_file_check(path, kMp4Format, "--video");
-  else if (std::filesystem::path(in).extension() != kMp4Format.ext)
-    throw InputError("--video '" + path + "': expected a file name ending in .mp4 (sabench writes an MP4 video there)");
+  if (const std::string in = video_inside(out_dir, path); in.empty()) {
+    output_file_check(path, kMp4Format, "--video");
+  } else {
+    output_path_check((std::filesystem::path(out_dir) / in).string(), "--video '" + path + "'",
+                      /*sibling=*/false);
+    if (std::filesystem::path(in).extension() != kMp4Format.ext)
+      throw InputError("--video '" + path +
+                       "': expected a file name ending in .mp4 (sabench writes an MP4 video there)");
+  }
   ffmpeg_check("--video '" + path + "'");
   // What --check must know too: the file system takes the file (not under /proc, not read-only).
   if (video_inside(out_dir, path).empty()) output_writable_check(path, "--video", /*file=*/true);

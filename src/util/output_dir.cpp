@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "util/config.hpp"
 #include "util/error.hpp"
 
 namespace sa {
@@ -258,6 +259,8 @@ fs::path normal_path(const std::string& path) {
 fs::file_status status_of(const fs::path& p, bool follow, const std::string& what) {
   std::error_code ec;
   const fs::file_status st = follow ? fs::status(p, ec) : fs::symlink_status(p, ec);
+  if (ec == std::errc::too_many_symbolic_link_levels)  // the path given, not the system, is at fault
+    throw InputError(what + ": '" + p.string() + "' is a loop of symbolic links (" + ec.message() + ")");
   if (ec && st.type() != fs::file_type::not_found)
     throw RuntimeError(what + ": cannot read '" + p.string() + "': " + ec.message());
   return st;
@@ -345,6 +348,36 @@ std::string foreign_entry(const fs::path& dir) {
 std::string path_kind(const std::string& path, bool follow) {
   std::error_code ec;
   return kind_of(follow ? fs::status(path, ec) : fs::symlink_status(path, ec));
+}
+
+void output_path_check(const std::string& path, const std::string& what, bool sibling) {
+  if (path.find_first_not_of(" \t") == std::string::npos)
+    throw InputError(what + ": the path is only blanks: expected a path (a name of spaces is easily mistaken)");
+  for (const char c : path)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      throw InputError(what + ": the path holds the control character " + text_cut(std::string(1, c)) +
+                       ": expected a path without one");
+  if (!valid_utf8(path))
+    throw InputError(what + ": the path is not valid UTF-8: expected a UTF-8 path (sabench records it in JSON)");
+  std::error_code ec;
+  const fs::path p = fs::absolute(path, ec);
+  const std::string too_long = what + ": the path is too long: ";
+  if (p.string().size() > kPathMax)
+    throw InputError(too_long + std::to_string(p.string().size()) + " characters as an absolute path" +
+                     (fs::path(path).is_relative() ? " (with the working directory)" : "") + ": expected at most " +
+                     std::to_string(kPathMax) + " (PATH_MAX 4096 less room for the files sabench writes inside)");
+  std::string last;
+  for (const auto& part : p) {
+    last = part.string();
+    if (last.size() > kNameMax)
+      throw InputError(too_long + "it has a name of " + std::to_string(last.size()) + " characters ('" +
+                       last.substr(0, 40) + "...'): a file name has at most " + std::to_string(kNameMax) +
+                       " (NAME_MAX)");
+  }
+  if (sibling && last.size() > kOutputNameMax)
+    throw InputError(too_long + "it ends in a name of " + std::to_string(last.size()) +
+                     " characters: expected at most " + std::to_string(kOutputNameMax) +
+                     " (sabench adds up to 17 for the hidden sibling it writes first)");
 }
 
 std::string path_real(const std::string& path) {
@@ -448,6 +481,7 @@ namespace {
 // names the path as the user gave it ("--out 'DIR'", "compare --update: the reference 'DIR'").
 bool dir_first_checks(const std::string& dir, bool follow_link, const std::string& what) {
   if (dir.empty()) throw InputError(what + ": expected a directory path");
+  output_path_check(dir, what);
   const fs::path p = normal_path(dir);
   if (p == p.root_path()) throw InputError(what + ": the root directory cannot be an output directory");
   check_ancestors(p, what);
@@ -464,6 +498,7 @@ bool dir_first_checks(const std::string& dir, bool follow_link, const std::strin
 bool output_dir_exists(const std::string& dir, bool follow_link) {
   const std::string what = "--out '" + dir + "'";
   if (!dir.empty()) {
+    output_path_check(dir, what);
     output_refuse_reference(dir, what);
     output_refuse_result(dir, what);
     output_refuse_sweep(dir, what);
@@ -503,6 +538,7 @@ void output_file_check(const std::string& path, const FileFormat& f, const std::
   const std::string what = option + " '" + path + "'";
   if (path.empty()) throw InputError(option + " '': expected a file path");
   if (path.back() == '/') throw InputError(what + ": ends in '/', which names a directory: expected a file path");
+  output_path_check(path, what);
   const fs::path p = normal_path(path);
   output_refuse_reference(path, what);
   output_refuse_result(path, what);
@@ -529,8 +565,10 @@ std::vector<std::string> output_parents_make(const std::string& path, const std:
   std::vector<std::string> made;
   for (fs::path a = parent; status_of(a, true, what).type() == fs::file_type::not_found; a = a.parent_path())
     made.push_back(a.string());
+  // One at a time, shallowest first: libstdc++'s create_directories gives up ("File name too long")
+  // past 1000 missing levels, which the system takes.
   std::error_code ec;
-  fs::create_directories(parent, ec);
+  for (auto d = made.rbegin(); d != made.rend() && !ec; ++d) fs::create_directory(*d, ec);
   if (ec) {
     output_parents_remove(made);
     throw RuntimeError(what + ": cannot create directory: " + ec.message());

@@ -67,6 +67,17 @@ inline constexpr const char* kOutputManifest = ".sabench-run";
 inline constexpr const char* kReferenceMarker = "REFERENCE";
 inline constexpr std::string_view kReferenceMarkerText = "The committed reference of `scripts/run`";
 
+// The longest output path, made absolute (from the working directory, as sabench opens it): the
+// system's PATH_MAX (4096) less room for the files sabench writes inside it; a name (a component)
+// at most NAME_MAX (255), the last one at most 238 where sabench writes a hidden sibling beside it
+// (".NAME.partial-PID" adds up to 17).
+inline constexpr std::size_t kPathMax = 3840, kNameMax = 255, kOutputNameMax = 238;
+// InputError "WHAT: ..." for a path no output may have: too long (which limit, the length found;
+// sibling: its last name gets a hidden sibling, as --out and an output file do, else it is a file
+// inside --out), only blanks, or holding a control character (a newline would split the lines of
+// the messages, logs and listings that name it).
+void output_path_check(const std::string& path, const std::string& what, bool sibling = true);
+
 // The real absolute path: symbolic links of the existing part resolved, ".", ".." and trailing
 // "/" removed.
 std::string path_real(const std::string& path);
