@@ -17,11 +17,11 @@ namespace {
 struct MergeArgs {
   std::vector<std::string> inputs;
   std::string out;
-  bool allow_incomplete = false;
+  bool allow_incomplete = false, quiet = false;
 };
 
 void run_merge(const MergeArgs& a) {
-  const MergeOutcome m = sweep_merge(a.inputs, a.out);
+  const MergeOutcome m = sweep_merge(a.inputs, a.out, a.quiet);
   std::cout << "merge: " << m.merged << " of " << m.total << " runs from " << a.inputs.size() << " director"
             << (a.inputs.size() == 1 ? "y" : "ies") << " -> " << a.out << "\n";
   if (m.missing.empty()) return;
@@ -62,6 +62,7 @@ void add_merge_command(CLI::App& app) {
       ->type_name("DIR");
   cmd->add_option("--out", args->out, "Merged output directory")->required()->check(path_arg(true));
   cmd->add_flag("--allow-incomplete", args->allow_incomplete, "Exit 0 even if some runs are missing");
+  cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
   cmd->footer(
       "Example:\n  sabench merge out/fig4-a out/fig4-b --out out/fig4\nWrites into --out: the runs of every "
       "shard and the sweep's tables and summaries, as one sabench sweep would.");

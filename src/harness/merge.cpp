@@ -10,6 +10,7 @@
 #include "harness/sweep_results.hpp"
 #include "util/error.hpp"
 #include "util/output_dir.hpp"
+#include "util/progress.hpp"
 
 namespace sa {
 
@@ -36,16 +37,17 @@ void copy_dir_atomic(const fs::path& from, const fs::path& to) {
 
 // Copies the chosen runs (index -> input directory, record) into the opened directory out.
 MergeOutcome merge_into(const std::string& out, const nlohmann::json& first,
-                        const std::map<int, std::pair<std::string, nlohmann::json>>& chosen);
+                        const std::map<int, std::pair<std::string, nlohmann::json>>& chosen, bool quiet);
 
 }  // namespace
 
-MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::string& out) {
+MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::string& out, bool quiet) {
   if (inputs.empty()) throw InputError("merge: give one or more sweep output directories");
   std::error_code ec;
   const fs::path out_abs = fs::weakly_canonical(out, ec);
   nlohmann::json first;
   std::map<fs::path, std::string> seen;  // each input's real path -> as given
+  std::vector<DirLock> reading;          // each input's shared lock, until the merge ends
   for (const auto& d : inputs) {
     if (const std::string kind = path_kind(d, /*follow=*/true); kind != "a directory")
       throw InputError("merge: '" + d + "' is " + (kind == "nothing" ? "missing" : kind) +
@@ -56,11 +58,22 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
       throw InputError("merge: --out '" + out + "' is also an input; merge into a new directory");
     if (const auto [it, added] = seen.emplace(fs::canonical(d, ec), d); !added)
       throw InputError("merge: '" + d + "' and '" + it->second + "' are the same directory: give each shard once");
+    reading.push_back(sweep_dir_lock_input(d));
     if (first.is_null()) first = *info;
     else if (info->value("hash", "") != first.value("hash", ""))
       throw InputError("merge: '" + d + "' comes from a different sweep (" + info->value("sweep", "?") + ", hash " +
                        info->value("hash", "?") + ") than '" + inputs.front() + "' (" + first.value("sweep", "?") +
                        ", hash " + first.value("hash", "?") + "); only shards of one sweep can be merged");
+    // What the hash defines is the same in every shard: a field that differs was edited, and the
+    // merge would take whichever input came first.
+    for (const char* k : {"experiment", "runs", "quick"})
+      if (info->value(k, nlohmann::json()) != first.value(k, nlohmann::json()))
+        throw InputError("merge: '" + d + "/sweep.json' and '" + inputs.front() +
+                         "/sweep.json' have the same hash but "
+                         "differ in '" +
+                         k + "' (" + text_cut(info->value(k, nlohmann::json()).dump(), 40) + ", " +
+                         text_cut(first.value(k, nlohmann::json()).dump(), 40) +
+                         "): one of them was changed after the sweep wrote it");
   }
   // Every record is read (and checked) before anything is written.
   std::vector<std::vector<nlohmann::json>> records;
@@ -85,7 +98,7 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
   const bool created = fs::symlink_status(out, ec).type() == fs::file_type::not_found;
   const DirLock lock = sweep_dir_open_merge(out, first);
   try {
-    return merge_into(out, first, chosen);
+    return merge_into(out, first, chosen, quiet);
   } catch (...) {
     if (created) fs::remove_all(out, ec);  // a merge that failed part-way leaves no new directory behind
     throw;
@@ -95,12 +108,15 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
 namespace {
 
 MergeOutcome merge_into(const std::string& out, const nlohmann::json& first,
-                        const std::map<int, std::pair<std::string, nlohmann::json>>& chosen) {
+                        const std::map<int, std::pair<std::string, nlohmann::json>>& chosen, bool quiet) {
   std::error_code ec;
   MergeOutcome m;
   m.total = first.value("runs", 0);
   m.sweep_file = first.value("file", "");
+  Progress bar(static_cast<double>(chosen.size()), "merge " + first.value("sweep", std::string()), "runs", quiet);
+  double done = 0;
   for (const auto& [i, src] : chosen) {
+    bar.update(done++);
     const auto& [d, rec] = src;
     const std::string id = rec["id"].get<std::string>();
     if (rec.value("status", "") != "failed") {
@@ -112,6 +128,8 @@ MergeOutcome merge_into(const std::string& out, const nlohmann::json& first,
                     fs::copy_options::overwrite_existing, ec);
     write_text_atomic(out + "/runs/" + id + ".json", rec.dump(2) + "\n");
   }
+  bar.update(done);
+  bar.finish();
   const size_t width = std::max<size_t>(4, std::to_string(m.total ? m.total - 1 : 0).size());
   for (int i = 0; i < m.total; ++i) {
     auto it = chosen.find(i);

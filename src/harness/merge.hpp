@@ -16,7 +16,8 @@ struct MergeOutcome {
   std::string sweep_file;
 };
 
-// Throws InputError when an input is not a sweep directory or the inputs disagree.
-MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::string& out);
+// Throws InputError when an input is not a sweep directory or the inputs disagree. The runs copied
+// are shown as progress on stderr (util/progress.hpp) unless quiet.
+MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::string& out, bool quiet = false);
 
 }  // namespace sa

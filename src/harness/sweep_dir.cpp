@@ -166,20 +166,27 @@ void check_records(const std::string& dir, const SweepFile& s, const std::vector
   }
 }
 
-DirLock lock_dir(const std::string& dir) {
+// what: how dir is named in messages ("--out 'DIR'"); shared: a reader's lock (merge's inputs),
+// which a writer's refuses and which refuses a writer.
+DirLock lock_dir(const std::string& dir, const std::string& what, bool shared) {
   const int fd = open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) throw RuntimeError("--out '" + dir + "': cannot open: " + std::strerror(errno));
-  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+  if (fd < 0) throw RuntimeError(what + ": cannot open: " + std::strerror(errno));
+  if (flock(fd, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
     const int err = errno;
     close(fd);
     if (err == EWOULDBLOCK)
-      throw InputError("--out '" + dir +
-                       "' is in use: another sabench sweep or merge is writing into it (it holds "
-                       "the directory's lock); wait for it to end, or give another --out");
-    throw RuntimeError("--out '" + dir + "': cannot lock: " + std::strerror(err));
+      throw InputError(what +
+                       (shared ? " is in use: a sabench sweep or merge is writing into it"
+                               : " is in use: another sabench sweep or merge is writing into it, or a merge "
+                                 "reading it") +
+                       " (it holds the directory's lock); wait for it to end" +
+                       (shared ? std::string() : ", or give another --out"));
+    throw RuntimeError(what + ": cannot lock: " + std::strerror(err));
   }
   return DirLock(fd);
 }
+
+DirLock lock_dir(const std::string& dir) { return lock_dir(dir, "--out '" + dir + "'", /*shared=*/false); }
 
 void make_layout(const std::string& dir) {
   std::error_code ec;
@@ -255,6 +262,8 @@ void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vect
                      "to; give a new or empty directory, or --fresh to discard what is there");
   check_records(dir, s, runs);
 }
+
+DirLock sweep_dir_lock_input(const std::string& dir) { return lock_dir(dir, "merge: '" + dir + "'", /*shared=*/true); }
 
 DirLock sweep_dir_lock(const std::string& dir) {
   if (!output_dir_exists(dir, /*follow_link=*/true)) return {};

@@ -46,6 +46,9 @@ void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vect
 
 // Locks dir if it exists (else an empty lock): InputError if another sweep or merge holds it.
 [[nodiscard]] DirLock sweep_dir_lock(const std::string& dir);
+// A shared lock on merge's input dir, held while it is read: InputError if a sweep or merge is
+// writing into it (the merge would copy a sweep in progress); a sweep into it meanwhile is refused.
+[[nodiscard]] DirLock sweep_dir_lock_input(const std::string& dir);
 
 // sweep_dir_check, then creates dir, locks it unless `lock` is held already (InputError if another
 // sweep or merge holds it), checks again under the lock, with fresh removes this layout's files
