@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -32,7 +34,8 @@ struct Table {
 
 Table table_load(const std::string& path) {
   Table t;
-  const std::string text = read_text(path);
+  std::string text = read_text(path);
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a UTF-8 byte-order mark (a spreadsheet's save)
   std::vector<std::string> row;
   std::string cell;
   bool quoted = false, first = true;
@@ -81,6 +84,10 @@ std::vector<std::string> sweep_incomplete(const std::string& dir, const std::str
   const auto runs = j["runs"].get<std::size_t>();
   for (const char* f : kSweepFiles)
     if (!fs::is_regular_file(dir + "/" + f)) out.push_back(who + " lacks " + f);
+  for (const char* f : {"summary.json", "summary_timing.json"})
+    if (fs::is_regular_file(dir + "/" + f) &&
+        !nlohmann::json::parse(read_text(dir + "/" + f), nullptr, false).is_object())
+      out.push_back(who + "'s " + f + " is not what a sweep writes (a JSON object)");
   for (const char* f : {"runs.csv", "runs_timing.csv"}) {
     const std::string path = dir + "/" + f;
     if (!fs::is_regular_file(path)) continue;
@@ -168,7 +175,11 @@ SweepComparison compare_sweep(const std::string& name, const std::string& fresh,
   }
   if (const auto ia = sweep_info(a), ib = sweep_info(b); ia.value("hash", "") != ib.value("hash", "")) {
     c.status = "sweep changed";  // another sweep file (or its --quick form): nothing to compare
-    c.differences.push_back(sweep_change(ia, ib));
+    // A sweep.json without its hash is no other sweep: it is not what a sweep writes.
+    for (const auto& [j, dir, who] : {std::tuple(ia, a, "the run"), std::tuple(ib, b, "the reference")})
+      if (!j.contains("hash") || !j["hash"].is_string())
+        for (auto& m : sweep_incomplete(dir, who)) c.missing.push_back(std::move(m));
+    if (c.missing.empty()) c.differences.push_back(sweep_change(ia, ib));
     return c;
   }
   c.status = "compared";
@@ -179,6 +190,14 @@ SweepComparison compare_sweep(const std::string& name, const std::string& fresh,
   c.runs_ref = static_cast<int>(tr.rows.size());
   std::map<std::string, std::size_t> col_new;
   for (std::size_t i = 0; i < tn.header.size(); ++i) col_new[tn.header[i]] = i;
+  // A column either side lacks is a value not compared: named once, not per run.
+  const std::set<std::string> cols_ref(tr.header.begin(), tr.header.end());
+  for (const auto& col : tr.header)
+    if (!col_new.count(col))
+      c.missing.push_back("column '" + col + "' is in the reference's runs.csv, not in the run's");
+  for (const auto& col : tn.header)
+    if (!cols_ref.count(col))
+      c.missing.push_back("column '" + col + "' is in the run's runs.csv, not in the reference's");
   for (const auto& [run, nrow] : tn.rows)
     if (!tr.rows.count(run)) c.missing.push_back("run " + run + " is in the run, not in the reference");
   for (const auto& [run, rrow] : tr.rows) {
@@ -190,9 +209,9 @@ SweepComparison compare_sweep(const std::string& name, const std::string& fresh,
     }
     for (std::size_t i = 1; i < tr.header.size() && i < rrow.size(); ++i) {
       const std::string& col = tr.header[i];
-      if (col == "error") continue;
       const auto ci = col_new.find(col);
-      const std::string nv = ci != col_new.end() && ci->second < it->second.size() ? it->second[ci->second] : "(none)";
+      if (col == "error" || ci == col_new.end()) continue;
+      const std::string nv = ci->second < it->second.size() ? it->second[ci->second] : "(none)";
       const std::string& rv = rrow[i];
       const bool digest = col.size() >= 6 && col.compare(col.size() - 6, 6, "digest") == 0;
       if (digest) {
@@ -208,7 +227,8 @@ SweepComparison compare_sweep(const std::string& name, const std::string& fresh,
       } else {
         ++c.values_differ;
         if (c.differences.size() < 10)
-          c.differences.push_back("run " + run + " " + col + ": " + rv + " (reference) vs " + nv);
+          c.differences.push_back("run " + run + " " + col + ": " + (rv.empty() ? "''" : rv) + " (reference) vs " +
+                                  (nv.empty() ? "''" : nv));
       }
     }
   }
