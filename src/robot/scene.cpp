@@ -58,7 +58,7 @@ std::string scene_path(const std::string& name_or_path) {
   }
   // Something that exists but is no file (a directory, a device, a FIFO) is named as what it is.
   if (const std::string kind = path_kind(name_or_path, /*follow=*/true); kind != "nothing")
-    throw InputError("scene '" + shown + "' is " + kind + ": expected an MJCF .xml file or a scene name");
+    throw InputError("key 'scene': scene '" + shown + "' is " + kind + ": expected an MJCF .xml file or a scene name");
   // The loadable scenes: the .xml files no other one includes (gripper.xml, nozzle.xml, ... are parts).
   std::vector<std::string> files;
   std::set<std::string> included;
@@ -75,7 +75,7 @@ std::string scene_path(const std::string& name_or_path) {
   std::string names;
   for (const auto& f : files)
     if (!included.count(f)) names += (names.empty() ? "" : ", ") + fs::path(f).stem().string();
-  throw InputError("scene '" + shown + "': no such file (nor in " + dir +
+  throw InputError("key 'scene': scene '" + shown + "': no such file (nor in " + dir +
                    "/); expected an MJCF .xml path or a scene name (" + names + ")");
 }
 
@@ -88,7 +88,7 @@ ModelPtr scene_load(const std::string& name_or_path) {
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
     for (char& c : msg)
       if (c == '\n') c = ' ';
-    throw InputError("scene '" + path + "': not a valid MJCF model: " + msg);
+    throw InputError("key 'scene': scene '" + path + "': not a valid MJCF model: " + msg);
   }
   std::lock_guard<std::mutex> lock(g_names_lock);
   g_names[m.get()] = path;
