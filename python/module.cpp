@@ -1,5 +1,6 @@
 // The Python module _sabench: sabench.run's engine, the experiments and their schemas, and the
 // errors (python/sabench/__init__.py is the package a user imports; docs/python.md).
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -43,8 +44,24 @@ PYBIND11_MODULE(_sabench, m) {
   namespace py = sa::py;
   m.doc() = "sabench's C++ core (use the package sabench)";
   // Bad input (a config key, a value, a scene): the InputError text of the command line, naming the key.
-  py::pyb::register_exception<sa::InputError>(m, "InputError", PyExc_ValueError);
-  py::pyb::register_exception<sa::RuntimeError>(m, "RunError", PyExc_RuntimeError);
+  static auto& input_error = py::pyb::register_exception<sa::InputError>(m, "InputError", PyExc_ValueError);
+  static auto& run_error = py::pyb::register_exception<sa::RuntimeError>(m, "RunError", PyExc_RuntimeError);
+  // Tried before those two: a message's bytes that are no UTF-8 (a path's) escaped, where pybind11's
+  // strict decoding would raise the exception with no message at all.
+  py::pyb::register_exception_translator([](std::exception_ptr p) {
+    const auto raise = [](PyObject* type, const char* what) {
+      PyObject* text = PyUnicode_DecodeUTF8(what, static_cast<Py_ssize_t>(std::strlen(what)), "backslashreplace");
+      PyErr_SetObject(type, text);
+      Py_XDECREF(text);
+    };
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const sa::InputError& e) {
+      raise(input_error.ptr(), e.what());
+    } catch (const sa::RuntimeError& e) {
+      raise(run_error.ptr(), e.what());
+    }
+  });
   m.def("run", &py::run, py::pyb::arg("experiment"), py::pyb::arg("config"), py::pyb::arg("seed"), py::pyb::arg("out"),
         py::pyb::arg("progress") = false);
   m.def("experiments", [] {

@@ -10,6 +10,7 @@ import numpy as np
 
 from . import _sabench
 from ._table import table
+from .run import config_dict, seed_int
 
 
 class Box:
@@ -75,7 +76,7 @@ class _Env:
         (1 at first). Returns (observation, info)."""
         if seed is None:
             seed = 1 if self._seed is None else self._seed + 1
-        self._seed = int(seed)
+        self._seed = seed_int(seed)
         self.action_space.seed(self._seed)
         return self._core.reset(self._seed)
 
@@ -109,7 +110,7 @@ class GraspEnv(_Env):
     """
 
     def __init__(self, seat="operator", config=None):
-        super().__init__(_sabench.GraspSeat(dict(config or {}), seat), seat)
+        super().__init__(_sabench.GraspSeat(config_dict(config), seat), seat)
         self.order = list(self._core.order)  # the objects to clear (indices of obj<k>), in task.order
         if seat == "operator":
             n = (len(self._core.observation_low) - 9) // 4
@@ -148,7 +149,7 @@ class SprayEnv(_Env):
     """
 
     def __init__(self, seat="arbiter", config=None):
-        super().__init__(_sabench.SpraySeat(dict(config or {}), seat), seat)
+        super().__init__(_sabench.SpraySeat(config_dict(config), seat), seat)
         self.standoff = self._core.standoff            # delta*, m (StandoffDist's target)
         self.avoid_radius = self._core.avoid_radius    # r of the constraint's rows, m
         self.approach_cycles = self._core.approach_cycles

@@ -1,5 +1,7 @@
 """sabench.run: one run of an experiment."""
+import collections.abc
 import json
+import operator
 import os
 import tempfile
 
@@ -30,6 +32,27 @@ class Run:
                f"digest={self.metrics.get('cycles_digest')!r})"
 
 
+def config_dict(config):
+    """The config as a dict of keys (None: none); InputError for anything but a mapping, e.g. a file name."""
+    if config is None:
+        return {}
+    if not isinstance(config, collections.abc.Mapping):
+        raise _sabench.InputError(f"config {config!r:.80}: expected a dict of config keys, e.g. "
+                                  "{'task.psi': 0.3} (a TOML file is the command line's --config)")
+    return dict(config)
+
+
+def seed_int(seed):
+    """seed as the command line's --seed takes it: an integer from 0 to 2^64 - 1 (1.5 is no seed)."""
+    try:
+        s = None if isinstance(seed, bool) else operator.index(seed)
+    except TypeError:
+        s = None
+    if s is None or not 0 <= s < 2**64:
+        raise _sabench.InputError(f"seed {seed!r:.80}: expected an integer from 0 to 18446744073709551615 (2^64 - 1)")
+    return s
+
+
 def run(experiment, config=None, seed=1, out=None, progress=False):
     """Runs `experiment` ("grasp", "spray") with the config dict, as `sabench EXPERIMENT --set ...
     --seed SEED --out OUT` does, and returns a Run.
@@ -39,12 +62,15 @@ def run(experiment, config=None, seed=1, out=None, progress=False):
     line's --out), else into a temporary directory that is removed. InputError (a ValueError)
     for a bad key or value, naming it; nothing is written then.
     """
-    config = dict(config or {})
+    if not isinstance(experiment, str):
+        raise _sabench.InputError(f"experiment {experiment!r:.80}: expected its name, one of "
+                                  f"{', '.join(_sabench.experiments())}")
+    config, seed = config_dict(config), seed_int(seed)
     if out is not None:
-        m, records, failure = _sabench.run(experiment, config, int(seed), os.fspath(out), progress)
+        m, records, failure = _sabench.run(experiment, config, seed, os.fspath(out), progress)
         return Run(json.loads(m), records, failure, os.fspath(out))
     with tempfile.TemporaryDirectory(prefix="sabench-") as tmp:
-        m, records, failure = _sabench.run(experiment, config, int(seed), os.path.join(tmp, "run"), progress)
+        m, records, failure = _sabench.run(experiment, config, seed, os.path.join(tmp, "run"), progress)
     return Run(json.loads(m), records, failure, None)
 
 
