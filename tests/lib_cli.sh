@@ -31,7 +31,7 @@ finish() {
 # error_line STDERR: sabench's one error line, or CLI11's first line (no prefix, then a hint line).
 error_line() {
   local line
-  line=$(grep -F "sabench: error:" <<<"$1" || true)
+  line=$(grep -aF "sabench: error:" <<<"$1" || true)  # -a: a path's bytes that are no UTF-8 are text too
   [ -z "$line" ] && line=$(head -n1 <<<"$1")
   printf '%s' "$line"
 }
@@ -41,7 +41,7 @@ has_fragments() {
   local line=$1 f
   shift
   for f in "$@"; do
-    grep -qF -- "$f" <<<"$line" || { echo "$f"; return 1; }
+    grep -aqF -- "$f" <<<"$line" || { echo "$f"; return 1; }
   done
 }
 

@@ -180,8 +180,8 @@ for cmd in "render --scene spray" "spray" "grasp" "sweep $tiny" "merge $tmp/sw" 
   holds 2 "$w" "" "--out: the path is empty" -- "$sabench" $cmd --out ""
 done
 long=$(printf '/x%.0s' $(seq 2500))
-holds 2 "$w" "" "--out: the path '/x/x/x" "is 5000 characters long: expected at most 3840" -- "${spray[@]}" --out "$long"
-holds 2 "$w" "" "--out: the path" "has a component of 300 characters: a file name has at most 255" -- \
+holds 2 "$w" "" "--out '/x/x/x" "the path is too long: 5000 characters as an absolute path: expected at most 3840" -- "${spray[@]}" --out "$long"
+holds 2 "$w" "" "--out '$w/" "the path is too long: it has a name of 300 characters" "a file name has at most 255 (NAME_MAX)" -- \
   "$sabench" sweep "$tiny" --out "$w/$(printf 'n%.0s' $(seq 300))"
 holds 2 "$w" "" "--config: the path" "is 5000 characters long" -- "${spray[@]}" --config "$long" --out "$w/s"
 holds 2 "$w" "" "--width: value 0 is out of range: expected an integer from 1 to 1920" -- "$sabench" render --width 0 --out "$w/x.png"
@@ -573,20 +573,124 @@ holds 2 "$w" "" "spray: not expected: 'a' 'b' ''" -- "${spray[@]}" --check a b '
 holds 2 "$w" "" "--set task.psi=1e999: key 'task.psi': the number 1e999 is out of range for a double" -- "${spray[@]}" --check --set task.psi=1e999
 holds 2 "$w" "" "--set run.trials=18446744073709551616: key 'run.trials': the integer 18446744073709551616 is out of range" -- "${spray[@]}" --check --set run.trials=18446744073709551616
 printf '[task]\npsi = 1e999\n' >"$tmp/huge_num.toml"
-holds 2 "$w" "" "$tmp/huge_num.toml:2: the number 1e999 is out of range for a double" -- "${spray[@]}" --check --config "$tmp/huge_num.toml"
+holds 2 "$w" "" "$tmp/huge_num.toml:2: key 'task.psi': the number 1e999 is out of range for a double" -- "${spray[@]}" --check --config "$tmp/huge_num.toml"
 # A path key compared as a path: ./x.csv and x.csv are one file.
 (cd "$tmp" && holds 0 "$w" "" -- "$sabench" grasp --check --set operator.log=./log.csv --log log.csv) || failures=$((failures + 1))
 cases=$((cases + 1))
 holds 2 "$w" "" "--log $tmp/log.csv and --set operator.log=$tmp/other.csv give the key 'operator.log' two values" -- \
   "$sabench" grasp --check --set "operator.log=$tmp/other.csv" --log "$tmp/log.csv"
 # An error about a very long path keeps its end: what went wrong.
-holds 1 "$w" "" "... (" "characters in all) ..." "/x': cannot create directory: File name too long" -- \
-  "$sabench" sweep "$tiny" --out "$w/$(printf 'd%.0s/' $(seq 1900))x"
+holds 1 "$w" "" "... (" "characters in all) ..." "/x': cannot create directory: No such file or directory" -- \
+  "$sabench" sweep "$tiny" --out "/proc/$(printf 'd%.0s/' $(seq 1900))x"
 # A file path with a trailing slash names a directory: refused, nothing written (was: w.png written).
 holds 2 "$w" "" "--out '$w/w.png/': ends in '/', which names a directory: expected a file path" -- \
   "$sabench" render --scene spray --width 32 --height 24 --out "$w/w.png/"
 # An option before the subcommand is named (was: "A subcommand is required").
 holds 2 "$w" "" "'--bogus' is not an option of sabench itself (only --help and --version): expected a subcommand first" -- \
   "$sabench" --bogus
+
+echo "--- 16. seventh round (issue 19): paths as the system takes them, compare's columns, merge's inputs, Python"
+# A number out of range in a file, shown as written (toml++ drops the sign) with its key; in a sweep file too.
+printf '[task]\npsi = -1e999\n' >"$tmp/neg.toml"
+holds 2 "$w" "" "$tmp/neg.toml:2: key 'task.psi': the number -1e999 is out of range for a double" -- "${spray[@]}" --check --config "$tmp/neg.toml"
+printf 'experiment = "spray"\n[grid]\n"task.psi" = [0.3, -1_0e999]\n' >"$tmp/neg_sweep.toml"
+holds 2 "$w" "" "$tmp/neg_sweep.toml:3: key 'grid.task.psi': the number -1_0e999 is out of range" -- "$sabench" sweep "$tmp/neg_sweep.toml" --out "$w/x"
+# An output path is measured as the system opens it, absolute: a short path from a deep working
+# directory is too long (it failed in the run, "File name too long"); 1200 levels are made (the C++
+# library's create_directories gives up past 1000); a file inside --out has names of at most 255.
+deep="$w/deep/$(printf "%0200d/" $(seq 18) | tr 0 e)"
+mkdir -p "$deep"
+(cd "$deep" && holds 2 "$w" "" "--out 'f" "the path is too long:" "characters as an absolute path (with the working directory): expected at most 3840" -- \
+  "${spray[@]}" --out "$(printf 'f%.0s' $(seq 150))/$(printf 'g%.0s' $(seq 150))") || failures=$((failures + 1))
+cases=$((cases + 1))
+holds 0 "$w" "" -- "${spray[@]}" --check --out "$w/nest/$(printf 'd%.0s/' $(seq 1200))x"
+[ -e "$w/nest" ] && fail "--check left '$w/nest'"
+holds 2 "$w" "" "--video '$w/v16/" "it has a name of 300 characters" -- "${spray[@]}" --out "$w/v16" --video "$w/v16/$(printf 'n%.0s' $(seq 300))/v.mp4"
+# merge takes --quiet as sweep does (no progress lines).
+holds 0 "$w" mq -- "$sabench" merge --quiet "$tmp/sw" --out "$w/mq"
+[ -s "$tmp/stdout" ] && [ -f "$w/mq/runs.csv" ] || fail "merge --quiet: no merged sweep"
+# Paths no output may have: a control character, bytes that are no UTF-8 (a sweep records its
+# paths in JSON: it stopped after its first run, exit 1), only blanks, a leading '-' (an option, or
+# the value missing), a loop of symbolic links (was exit 1).
+holds 2 "$w" "" "--out '$w/a\x0ab': the path holds the control character \x0a: expected a path without one" -- "${spray[@]}" --out "$w/a"$'\n'"b"
+holds 2 "$w" "" "--report '$w/r\x09.md': the path holds the control character \x09" -- "$sabench" compare "$tmp/F" "$R" --report "$w/r"$'\t'".md"
+holds 2 "$w" "" "the path is not valid UTF-8: expected a UTF-8 path (sabench records it in JSON)" -- "$sabench" sweep "$tiny" --out "$w/s"$'\xff'
+cp "$tiny" "$tmp/t"$'\xff'".toml"
+holds 2 "$w" "" "is not valid UTF-8: expected a UTF-8 path" -- "$sabench" sweep "$tmp/t"$'\xff'".toml" --out "$w/s16"
+(cd "$w" && holds 2 "$w" "" "--out '   ': the path is only blanks: expected a path" -- "${spray[@]}" --out '   ') || failures=$((failures + 1))
+cases=$((cases + 1))
+(cd "$w" && holds 2 "$w" "" "--out: '-x' begins with '-' (another option, or the value missing?): give a path that does not, e.g. './-x'" -- \
+  "${spray[@]}" --out -x) || failures=$((failures + 1))
+cases=$((cases + 1))
+(cd "$w" && holds 2 "$w" "" "--out: '-x.png' begins with '-'" -- "$sabench" render --scene spray --width 32 --height 24 --out=-x.png) || failures=$((failures + 1))
+cases=$((cases + 1))
+(cd "$w" && holds 2 "$w" "" "--report: '-r.md' begins with '-'" -- "$sabench" compare "$tmp/F" "$R" --report=-r.md) || failures=$((failures + 1))
+cases=$((cases + 1))
+ln -s loop2 "$tmp/loop1" && ln -s loop1 "$tmp/loop2"
+holds 2 "$w" "" "--out '$tmp/loop1/x': '$tmp/loop1' is a loop of symbolic links" -- "${spray[@]}" --check --out "$tmp/loop1/x"
+# compare: a column either side lacks is a difference named once (an extra one "matched"); a
+# byte-order mark is read; a summary that is no JSON, a sweep.json without its hash, an empty cell named.
+csv_edit() {  # csv_edit DIR PYTHON: a copy of F as DIR with PYTHON run over the lines L of its runs.csv
+  rm -rf "$1" && cp -r "$tmp/F" "$1"
+  /usr/bin/python3 -c "import sys; p = sys.argv[1]; L = open(p, newline='', encoding='utf-8').read().split('\n')[:-1]; $2; open(p, 'w', newline='', encoding='utf-8').write('\n'.join(L) + '\n')" "$1/tiny/runs.csv"
+}
+differs() {  # differs RUN LINE: compare RUN "$R" exits 1 (a difference) and prints LINE; R unchanged
+  local before rc
+  cases=$((cases + 1))
+  before=$(snap "$R")
+  "$sabench" compare "$1" "$R" >"$tmp/cmp16.out" 2>&1
+  rc=$?
+  if [ $rc -ne 1 ] || ! grep -qF -- "$2" "$tmp/cmp16.out" || [ "$before" != "$(snap "$R")" ]; then
+    fail "compare $1: exit $rc, want 1 and '$2'"$'\n'"$(cat "$tmp/cmp16.out")"
+  else echo "ok: [1] $2"; fi
+}
+csv_edit "$tmp/G1" 'L = [l + (",extra" if i == 0 else ",1") for i, l in enumerate(L)]'
+differs "$tmp/G1" "- tiny: missing: column 'extra' is in the run's runs.csv, not in the reference's"
+csv_edit "$tmp/G2" 'L = [",".join(l.split(",")[:5] + l.split(",")[6:]) for l in L]'
+differs "$tmp/G2" "- tiny: missing: column 'acting.avoid_radius_m' is in the reference's runs.csv, not in the run's"
+csv_edit "$tmp/G3" 'L[0] = "\ufeff" + L[0]'
+holds 0 "$R" "" -- "$sabench" compare "$tmp/G3" "$R"
+csv_edit "$tmp/G4" 'c = L[1].split(","); c[4] = ""; L[1] = ",".join(c)'
+differs "$tmp/G4" "(reference) vs ''"
+rm -rf "$tmp/G5" && cp -r "$tmp/F" "$tmp/G5" && echo 'not json' >"$tmp/G5/tiny/summary.json"
+differs "$tmp/G5" "- tiny: missing: the run's summary.json is not what a sweep writes (a JSON object)"
+rm -rf "$tmp/G6" && cp -r "$tmp/F" "$tmp/G6" && echo '{"a": 1}' >"$tmp/G6/tiny/sweep.json"
+differs "$tmp/G6" "- tiny: missing: the run's sweep.json is not what a sweep writes"
+# merge: an input a sweep is writing (its lock held) is refused, and a sweep into an input is
+# refused while the merge reads it; a sweep.json edited to another run count (order decided the result).
+holds 2 "$tmp/sw" "" "merge: '$tmp/sw' is in use: a sabench sweep or merge is writing into it" -- flock -x "$tmp/sw" "$sabench" merge "$tmp/sw" --out "$w/m16"
+holds 2 "$tmp/sw" "" "--out '$tmp/sw' is in use: another sabench sweep or merge is writing into it, or a merge reading it" -- \
+  flock -s "$tmp/sw" "$sabench" sweep "$tiny" --out "$tmp/sw"
+rm -rf "$tmp/sw_runs3" && cp -r "$tmp/sw" "$tmp/sw_runs3" && sed -i 's/"runs": 2/"runs": 3/' "$tmp/sw_runs3/sweep.json"
+holds 2 "$w" "" "merge: '$tmp/sw_runs3/sweep.json' and '$tmp/sw/sweep.json' have the same hash but differ in 'runs' (3, 2)" -- \
+  "$sabench" merge "$tmp/sw" "$tmp/sw_runs3" --out "$w/m16"
+# A replay whose recorded scene is gone names where the scene came from: the log.
+cp "$scenes"/*.xml "$tmp/" && rm -rf "$tmp/rec16"
+"$sabench" grasp --set task.objects=1 --trials 1 --set render.enabled=false --set run.time_limit=2 --set "scene=$tmp/grasp.xml" --quiet --out "$tmp/rec16" >/dev/null 2>&1 ||
+  fail "the recording for the replay failed"
+rm "$tmp/grasp.xml"
+holds 2 "$w" "" "command log $tmp/rec16/commands_1.csv (recorded): key 'scene': scene '$tmp/grasp.xml': no such file" -- \
+  "$sabench" grasp --log "$tmp/rec16/commands_1.csv" --out "$w/rp16"
+# Python: a config, seed or experiment of the wrong kind named (a file name as config gave
+# "dictionary update sequence element #0"; seed=1.5 ran seed 1; seed=-1 a pybind11 signature dump);
+# a path that is no UTF-8 named (the message was empty).
+pymod="$(dirname "$sabench")/python"
+if [ -d "$pymod/sabench" ]; then
+  py() {  # py EXPR: sabench.EXPR; InputError: its message on stderr, exit 2
+    (cd "$w" && PYTHONPATH="$pymod" /usr/bin/python3 -c "import sys, sabench
+try: sabench.$1
+except sabench.InputError as e: sys.exit(f'{type(e).__name__}: {e}' if str(e) else 'InputError without a message')")
+  }
+  c16='{"operator.points": 20, "operator.rows": 1, "run.approach_cycles": 5, "render.enabled": False}'
+  holds 1 "$w" "" "InputError: config 'missing.toml': expected a dict of config keys" -- py "run('spray', 'missing.toml')"
+  holds 1 "$w" "" "InputError: seed 1.5: expected an integer from 0 to 18446744073709551615" -- py "run('spray', $c16, seed=1.5)"
+  holds 1 "$w" "" "InputError: seed -1: expected an integer" -- py "run('spray', $c16, seed=-1)"
+  holds 1 "$w" "" "InputError: experiment None: expected its name, one of grasp, spray" -- py "run(None, $c16)"
+  holds 1 "$w" "" "InputError: --out 'x\\xff': the path is not valid UTF-8" -- py "run('spray', $c16, out=b'x\\xff')"
+  holds 1 "$w" "" "InputError: seed 1.5" -- py "GraspEnv('operator', {'task.objects': 1}).reset(seed=1.5)"
+  holds 0 "$w" py16 -- py "run('spray', $c16, out=b'py16')"
+else
+  echo "skip: the Python module is not built"
+fi
 
 finish test_battery
