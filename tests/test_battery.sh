@@ -595,13 +595,13 @@ printf '[task]\npsi = -1e999\n' >"$tmp/neg.toml"
 holds 2 "$w" "" "$tmp/neg.toml:2: key 'task.psi': the number -1e999 is out of range for a double" -- "${spray[@]}" --check --config "$tmp/neg.toml"
 printf 'experiment = "spray"\n[grid]\n"task.psi" = [0.3, -1_0e999]\n' >"$tmp/neg_sweep.toml"
 holds 2 "$w" "" "$tmp/neg_sweep.toml:3: key 'grid.task.psi': the number -1_0e999 is out of range" -- "$sabench" sweep "$tmp/neg_sweep.toml" --out "$w/x"
-# An output path is measured as the system opens it, absolute: a short path from a deep working
-# directory is too long (it failed in the run, "File name too long"); 1200 levels are made (the C++
-# library's create_directories gives up past 1000); a file inside --out has names of at most 255.
+# An output path is measured as the system opens it, absolute: 451 characters from a working
+# directory of 3600 are too long (the sweep ran, its runs failed, exit 1); 1200 levels are made (the
+# C++ library's create_directories gives up past 1000); a file inside --out has names of at most 255.
 deep="$w/deep/$(printf "%0200d/" $(seq 18) | tr 0 e)"
 mkdir -p "$deep"
 (cd "$deep" && holds 2 "$w" "" "--out 'f" "the path is too long:" "characters as an absolute path (with the working directory): expected at most 3840" -- \
-  "${spray[@]}" --out "$(printf 'f%.0s' $(seq 150))/$(printf 'g%.0s' $(seq 150))") || failures=$((failures + 1))
+  "$sabench" sweep "$tiny" --out "$(printf 'f%.0s' $(seq 225))/$(printf 'g%.0s' $(seq 225))") || failures=$((failures + 1))
 cases=$((cases + 1))
 holds 0 "$w" "" -- "${spray[@]}" --check --out "$w/nest/$(printf 'd%.0s/' $(seq 1200))x"
 [ -e "$w/nest" ] && fail "--check left '$w/nest'"
