@@ -382,6 +382,17 @@ TEST(Operator, OverTheTargetItNeverClosesOnASolidItSeesTouching) {
   EXPECT_NEAR((b1 - b0).x(), 0.0, 1e-9);
 }
 
+// The first seed whose perception bias puts the operator's aim at object 0 more than `off` off its
+// axis (horizontally), for p, dt and the view axis w.
+std::uint64_t seed_aim_off(const ModelFixture& f, const OperatorParams& p, double dt, const Vec3& w, double off) {
+  std::uint64_t seed = 1;
+  while (
+      OperatorModel(p, f.scene, {0}, dt, seed, AssistanceMeasure{}, w, 0, {}, false).object_bias(0).head<2>().norm() <
+      off)
+    ++seed;
+  return seed;
+}
+
 // Down beside the object with the open fingers, the operator sees how it sits between them
 // (judged against the fingers: no depth bias) and closes only within tol_askew of the gripper's
 // axis: a depth bias that puts its aim beyond it is corrected by what it saw before it closes.
@@ -395,12 +406,7 @@ TEST(Operator, DownBesideTheObjectItClosesOnlyNearTheAxis) {
   const double dt = 0.02;
   const Vec3 w(-1, 0, -1);
   for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
-  // The first seed whose bias puts the aim more than 1.5 tol_askew off the object's axis.
-  std::uint64_t seed = 1;
-  while (
-      OperatorModel(p, f.scene, {0}, dt, seed, AssistanceMeasure{}, w, 0, {}, false).object_bias(0).head<2>().norm() <
-      1.5 * p.tol_askew)
-    ++seed;
+  const std::uint64_t seed = seed_aim_off(f, p, dt, w, 1.5 * p.tol_askew);
   OperatorModel m(p, f.scene, {0}, dt, seed, AssistanceMeasure{}, w, 0, {}, false);
   const Vec3 bias = m.object_bias(0);
   f.view.tcp = f.view.objects[0] + bias + Vec3(0, 0, p.approach_height);
@@ -467,12 +473,7 @@ TEST(Operator, AskewGraspIsPutDownAndGraspedAgainWithTheAimCorrected) {
   const double dt = 0.02;
   const Vec3 w(-1, 0, -1);
   for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
-  // The first seed whose bias puts the aim more than 1.5 tol_askew off the object's axis.
-  std::uint64_t seed = 1;
-  while (
-      OperatorModel(p, f.scene, {0}, dt, seed, AssistanceMeasure{}, w, 0, {}, false).object_bias(0).head<2>().norm() <
-      1.5 * p.tol_grasp)
-    ++seed;
+  const std::uint64_t seed = seed_aim_off(f, p, dt, w, 1.5 * p.tol_grasp);
   OperatorModel m(p, f.scene, {0}, dt, seed, AssistanceMeasure{}, w, 0, {}, false);
   const Vec3 bias = m.object_bias(0), obj0 = f.view.objects[0];
   f.view.tcp = obj0 + bias + Vec3(0, 0, p.approach_height);
