@@ -614,7 +614,12 @@ holds 0 "$w" mq -- "$sabench" merge --quiet "$tmp/sw" --out "$w/mq"
 # the value missing), a loop of symbolic links (was exit 1).
 holds 2 "$w" "" "--out '$w/a\x0ab': the path holds the control character \x0a: expected a path without one" -- "${spray[@]}" --out "$w/a"$'\n'"b"
 holds 2 "$w" "" "--report '$w/r\x09.md': the path holds the control character \x09" -- "$sabench" compare "$tmp/F" "$R" --report "$w/r"$'\t'".md"
-holds 2 "$w" "" "the path is not valid UTF-8: expected a UTF-8 path (sabench records it in JSON)" -- "$sabench" sweep "$tiny" --out "$w/s"$'\xff'
+holds 2 "$w" "" "--out '$w/s\xff': the path is not valid UTF-8: expected a UTF-8 path (sabench records it in JSON)" -- "$sabench" sweep "$tiny" --out "$w/s"$'\xff'
+# ... and the error line shows such a byte as \xNN, never raw (it garbles a terminal; round 7).
+cases=$((cases + 1))
+if "$sabench" sweep "$tiny" --out "$w/s"$'\xff' 2>&1 >/dev/null | LC_ALL=C grep -q $'\xff'; then
+  fail "a byte that is no UTF-8 reached stderr raw"
+fi
 cp "$tiny" "$tmp/t"$'\xff'".toml"
 holds 2 "$w" "" "is not valid UTF-8: expected a UTF-8 path" -- "$sabench" sweep "$tmp/t"$'\xff'".toml" --out "$w/s16"
 (cd "$w" && holds 2 "$w" "" "--out '   ': the path is only blanks: expected a path" -- "${spray[@]}" --out '   ') || failures=$((failures + 1))

@@ -295,8 +295,9 @@ TEST(Config, TheStrengthIsTheMagnitudeOfTheArbitersStrengthKey) {
 
 // Regressions found by tests/fuzz/fuzz_config (their inputs are in tests/fuzz/corpus/config/crash-*).
 TEST(Config, SetRejectsInvalidUtf8AndSeveralValues) {
+  // shown as \x9f (text_cut: a byte that is no UTF-8 never reaches the terminal raw)
   Config c;  // a bare word with an invalid byte made the effective config (metrics.json) unwritable
-  EXPECT_NE(error_of([&] { c.set("x.y=\x9fw\""); }).find("--set 'x.y=\x9fw\"': the value is not valid UTF-8"),
+  EXPECT_NE(error_of([&] { c.set("x.y=\x9fw\""); }).find("--set 'x.y=\\x9fw\"': the value is not valid UTF-8"),
             std::string::npos);
   EXPECT_NE(error_of([&] { c.set("x=\xc0\xaf"); }).find("not valid UTF-8"), std::string::npos);  // overlong '/'
   EXPECT_NE(error_of([&] { c.set("x=1\nw = 2"); }).find("expected a single value"), std::string::npos);
@@ -374,6 +375,18 @@ TEST(Config, ANumberOutOfRangeIsShownAsWrittenWithItsKey) {
       std::string::npos);
   EXPECT_NE(err("sa_cfg_r4.toml", "run.trials = -99999999999999999999\n").find("key 'run.trials': the integer -9999"),
             std::string::npos);
+}
+
+// An error message shows a user's text with its control characters and the bytes that are no
+// UTF-8 as \xNN, and well-formed UTF-8 as it is (util/error.hpp text_cut); valid_utf8 agrees.
+TEST(Config, ErrorTextEscapesBytesThatAreNoUtf8) {
+  EXPECT_EQ(text_cut("a\xff\xc3\xa9\n\xe2\x82"), "a\\xff\xc3\xa9\\x0a\\xe2\\x82");  // é kept; a cut sequence escaped
+  EXPECT_EQ(text_cut("\xf0\x9f\x99\x82 ok"), "\xf0\x9f\x99\x82 ok");
+  EXPECT_EQ(text_cut("\xc0\xaf"), "\\xc0\\xaf");  // an overlong '/'
+  EXPECT_TRUE(valid_utf8("\xc3\xa9\xf0\x9f\x99\x82"));
+  EXPECT_FALSE(valid_utf8("\xc0\xaf"));
+  EXPECT_FALSE(valid_utf8("\xed\xa0\x80"));  // a surrogate
+  EXPECT_FALSE(valid_utf8("\xe2\x82"));
 }
 
 TEST(Config, MalformedSet) {

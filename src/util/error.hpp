@@ -24,19 +24,46 @@ struct RuntimeError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The length of the well-formed UTF-8 sequence at s[i] (1-4 bytes: no overlongs, surrogates or
+// code points past U+10FFFF, as JSON needs), 0 if there is none.
+inline std::size_t utf8_sequence(const std::string& s, std::size_t i) {
+  static const unsigned min_cp[] = {0, 0x80, 0x800, 0x10000};
+  const auto c = static_cast<unsigned char>(s[i]);
+  std::size_t n;
+  unsigned cp;
+  if (c < 0x80) return 1;
+  if ((c & 0xE0) == 0xC0) n = 1, cp = c & 0x1Fu;
+  else if ((c & 0xF0) == 0xE0) n = 2, cp = c & 0x0Fu;
+  else if ((c & 0xF8) == 0xF0) n = 3, cp = c & 0x07u;
+  else return 0;
+  if (s.size() - i <= n) return 0;
+  for (std::size_t k = 1; k <= n; ++k) {
+    const auto cc = static_cast<unsigned char>(s[i + k]);
+    if ((cc & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (cc & 0x3Fu);
+  }
+  if (cp < min_cp[n] || (cp >= 0xD800 && cp <= 0xDFFF) || cp > 0x10FFFF) return 0;
+  return n + 1;
+}
+
 // A user's text as an error message shows it: at most n characters, a longer one as its start and
 // its length ("aaaa... (100000 characters)"), so that one bad value never makes a 200 kB line; a
-// control character as \xNN (a NUL would end the message, a newline split its one line).
+// control character or a byte that is no UTF-8 as \xNN (a NUL would end the message, a newline
+// split its one line, a stray byte garble the terminal).
 inline std::string text_cut(const std::string& s, std::size_t n = 80) {
   std::string out;
-  for (const char c : s.substr(0, n)) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u >= 0x20 && u != 0x7f) {
-      out += c;
+  const std::string head = s.substr(0, n);
+  for (std::size_t i = 0; i < head.size();) {
+    const auto u = static_cast<unsigned char>(head[i]);
+    const std::size_t len = utf8_sequence(head, i);
+    if (len > 1 || (len == 1 && u >= 0x20 && u != 0x7f)) {
+      out.append(head, i, len);
+      i += len;
       continue;
     }
     const char* hex = "0123456789abcdef";
     out += std::string("\\x") + hex[u >> 4] + hex[u & 15];
+    ++i;
   }
   if (s.size() <= n) return out;
   return out + "... (" + std::to_string(s.size()) + " characters)";
