@@ -238,6 +238,14 @@ TEST(Compare, EqualWithinToleranceAndDifferingValuesDigestsAndTimingBands) {
   EXPECT_EQ(c.sweeps[0].digests_differ, 1);
   EXPECT_EQ(c.sweeps[0].timings_out, 1);
 
+  fake_root(base + "/nan", "0.961", "d1", "nan");  // a timing median that is no number: said, not dropped
+  c = reference_compare(base + "/nan", base + "/ref");
+  EXPECT_TRUE(c.matches()) << c.markdown();
+  EXPECT_EQ(c.sweeps[0].timings_in_band + c.sweeps[0].timings_out, 1);
+  EXPECT_EQ(c.sweeps[0].timings_skipped, 1);
+  EXPECT_NE(c.markdown().find("- s: 1 timing medians not compared (no positive number on one side"), std::string::npos)
+      << c.markdown();
+
   fake_root(base + "/other", "0.955", "d1", "0.002");
   c = reference_compare(base + "/other", base + "/ref");
   EXPECT_FALSE(c.matches());

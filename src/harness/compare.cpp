@@ -245,8 +245,10 @@ SweepComparison compare_sweep(const std::string& name, const std::string& fresh,
       const auto ci = ucol.find(col);
       double x = 0, y = 0;
       if (ci == ucol.end() || ci->second >= it->second.size() || !number(it->second[ci->second], x) ||
-          !number(rrow[i], y) || !(x > 0) || !(y > 0))
+          !number(rrow[i], y) || !(x > 0) || !(y > 0)) {
+        ++c.timings_skipped;  // said in a line, not left out of the count in silence
         continue;
+      }
       (x / y <= o.timing_band && y / x <= o.timing_band ? c.timings_in_band : c.timings_out)++;
     }
   }
@@ -274,6 +276,9 @@ std::string Comparison::markdown() const {
     out += line;
   }
   for (const auto& s : sweeps) {
+    if (s.timings_skipped)
+      out += "- " + s.sweep + ": " + std::to_string(s.timings_skipped) +
+             " timing medians not compared (no positive number on one side: NaN, empty or 0)\n";
     for (std::size_t i = 0; i < s.missing.size() && i < 10; ++i)
       out += "- " + s.sweep + ": missing: " + s.missing[i] + "\n";
     if (s.missing.size() > 10)

@@ -29,6 +29,7 @@ struct SweepComparison {
   int values_equal = 0, values_within = 0, values_differ = 0;
   int digests_equal = 0, digests_differ = 0;
   int timings_in_band = 0, timings_out = 0;
+  int timings_skipped = 0;               // medians not compared: no positive number on one side (NaN, empty, 0)
   std::vector<std::string> differences;  // "run 0003 coverage.coverage: 0.961 (reference) vs 0.955"
   std::vector<std::string> missing;      // what either side lacks: files, rows, runs, sweeps (a difference)
 };
