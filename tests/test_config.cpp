@@ -327,12 +327,13 @@ TEST(Config, NonAsciiOutsideStringsIsASyntaxErrorNotUndefinedBehaviour) {
 }
 
 // Found by fuzzing (corpus crash-toml-unreachable-glued-string, -glued-brace): a string glued to
-// the token before it in a value, a = 1."§", or behind a brace glued to one, a = 1at{b."§"}, sent
+// the token before it in a value, a = 1."§", or behind a brace glued to one, a = 1at{b."§"} (or
+// a = 1at{b.[["§"], corpus crash-toml-unreachable-glued-bracket), sent
 // toml++ into the same bug; valid strings, keys, tables and arrays still load.
 TEST(Config, NonAsciiInAStringGluedToAValueIsASyntaxError) {
-  for (const char* bad :
-       {"a = 1.\"\xc2\xa7\"\n", "a = 0x'\xc2\xa7'\n", "a = [1, 2e\"\xc2\xa7\"]\n", "a = {b = 1_\"\"\"\xc2\xa7\"\"\"}\n",
-        "a = 1at{uesk.\"\xc2\xa7\"\n", "a = 1 \"\xc2\xa7\"\n", "a = [1x[\"\xc2\xa7\"]]\n", "a\"\xc2\xa7\" = 1\n"}) {
+  for (const char* bad : {"a = 1.\"\xc2\xa7\"\n", "a = 0x'\xc2\xa7'\n", "a = [1, 2e\"\xc2\xa7\"]\n",
+                          "a = {b = 1_\"\"\"\xc2\xa7\"\"\"}\n", "a = 1at{uesk.\"\xc2\xa7\"\n", "a = 1 \"\xc2\xa7\"\n",
+                          "a = [1x[\"\xc2\xa7\"]]\n", "a\"\xc2\xa7\" = 1\n", "a = 1at{uesk.[[\"\xc2\xa7\"\n"}) {
     const std::string path = write_temp("sa_cfg10.toml", std::string("x = 1\n") + bad);
     EXPECT_NE(error_of([&] { Config::load(path); }).find(path + ":2: TOML syntax error"), std::string::npos) << bad;
   }

@@ -144,8 +144,10 @@ int toml_unsafe_line(const std::string& s, std::string* why) {
     const bool ascii = static_cast<unsigned char>(c) < 0x80;
     if (c == '\n') ++line;
     switch (st) {
-      case kNormal:
+      case kNormal: {
         if (!ascii) return line;
+        const bool in_value = value;
+        bool opened = false;  // c opened an array or inline table
         if (c == '.' && !value && too_deep(static_cast<std::size_t>(++key_depth))) return line;
         if (c == '#') {
           st = kComment;
@@ -160,6 +162,7 @@ int toml_unsafe_line(const std::string& s, std::string* why) {
           nest.push_back(c);
           if (too_deep(nest.size())) return line;
           value = c == '[';  // an inline table starts with a key
+          opened = true;
         } else if (c == ',' && !nest.empty()) {
           value = nest.back() == '[';
         } else if ((c == ']' || c == '}') && !nest.empty()) {
@@ -170,7 +173,12 @@ int toml_unsafe_line(const std::string& s, std::string* why) {
         }
         if (c == '\n' || c == '=' || c == ',' || c == '{') key_depth = 0;
         if (c == '\n' ? nest.empty() : (c != ' ' && c != '\t' && c != '\r' && c != '#')) prev = c;
+        // A bracket or brace in a value that opened nothing is part of the token before it, and
+        // so is what follows it (a = 1at{uesk.[["§"]]: the second '[' is no array either; found by
+        // fuzzing).
+        if (in_value && (c == '[' || c == '{') && !opened) prev = 'a';
         break;
+      }
       case kComment:
         if (c == '\n') {
           st = kNormal;
