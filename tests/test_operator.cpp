@@ -37,6 +37,10 @@ struct ModelFixture {
     }
     view.tcp = Eigen::Map<const Vec3>(d->site_xpos + 3 * scene.tcp_site);
   }
+  // Every object but object 0 already in the bin: the operator's only target is 0.
+  void target_only() {
+    for (std::size_t k = 1; k < view.placed.size(); ++k) view.placed[k] = 1;
+  }
 };
 
 // rho <- rho + eta (o - rho): o = 1 after an approach closer than k_margin sigma_perc that ends
@@ -274,7 +278,7 @@ TEST(Operator, RouteClimbsOverTheTallestSolidUnderThePath) {
     return m.step(f.view);
   };
   // Objects are solids too: keep the others out of the way for this check.
-  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  f.target_only();
   const OperatorCommand straight = first({}, start);
   EXPECT_GT(straight.stick.y(), 0.5);
   const OperatorCommand climb = first(route, start);
@@ -299,7 +303,7 @@ TEST(Operator, MarginRuleBoundsTheSpeedTowardsASolid) {
   OperatorParams p = quiet_params();
   const double dt = 0.02, react = p.delay + p.latency + dt;
   const Vec3 obj = f.view.objects[0];
-  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  f.target_only();
   f.view.tcp = obj + Vec3(0, -0.3, 0.14);  // level with the approach point, 30 cm away
   f.view.clearance_n = Vec3(0, -1, 0);     // a solid ahead, on the way
   const auto velocity = [&](double clearance, bool told, double rho_0, double m_A = 0.01) {
@@ -355,7 +359,7 @@ TEST(Operator, OverTheTargetItNeverClosesOnASolidItSeesTouching) {
   ModelFixture f;
   OperatorParams p = quiet_params();  // margin 2 cm, perceived clearance exact
   const double dt = 0.02, react = p.delay + p.latency + dt;
-  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  f.target_only();
   OperatorRoute route;
   route.side = 0.08;
   const Vec3 n = Vec3(0, 0.6, 0.8);  // a neighbour's top edge below and beside the open fingers
@@ -405,7 +409,7 @@ TEST(Operator, DownBesideTheObjectItClosesOnlyNearTheAxis) {
   p.sigma_depth = 0.03;
   const double dt = 0.02;
   const Vec3 w(-1, 0, -1);
-  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  f.target_only();
   const std::uint64_t seed = seed_aim_off(f, p, dt, w, 1.5 * p.tol_askew);
   OperatorModel m(p, f.scene, {0}, dt, seed, AssistanceMeasure{}, w, 0, {}, false);
   const Vec3 bias = m.object_bias(0);
@@ -433,7 +437,7 @@ TEST(Operator, HeldOffBesideTheObjectItClosesWithinTheAskewTolerance) {
   p.delay = 0;
   p.sigma_lateral = p.sigma_depth = 0;
   const double dt = 0.02;
-  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  f.target_only();
   const Vec3 obj = f.view.objects[0];
   OperatorRoute route;
   route.side = 0.08;
@@ -472,7 +476,7 @@ TEST(Operator, AskewGraspIsPutDownAndGraspedAgainWithTheAimCorrected) {
   p.sigma_depth = 0.03;  // a depth bias large enough to miss the axis by more than tol_grasp
   const double dt = 0.02;
   const Vec3 w(-1, 0, -1);
-  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  f.target_only();
   const std::uint64_t seed = seed_aim_off(f, p, dt, w, 1.5 * p.tol_grasp);
   OperatorModel m(p, f.scene, {0}, dt, seed, AssistanceMeasure{}, w, 0, {}, false);
   const Vec3 bias = m.object_bias(0), obj0 = f.view.objects[0];
@@ -538,7 +542,7 @@ TEST(Operator, GraspWithinTheAskewToleranceIsCarried) {
   p.delay = 0;
   p.sigma_lateral = p.sigma_depth = 0;
   const double dt = 0.02;
-  for (std::size_t k = 1; k < f.view.placed.size(); ++k) f.view.placed[k] = 1;
+  f.target_only();
   OperatorModel m(p, f.scene, {0}, dt, 1, AssistanceMeasure{}, Vec3(-1, 0, 0), 0, {}, false);
   f.view.tcp = f.view.objects[0] + Vec3(0, 0, p.approach_height);
   const Vec3 hold(0, 0.8 * p.tol_askew, -p.grasp_offset);  // held this far off the axis

@@ -380,6 +380,18 @@ void OperatorModel::re_aim(const Vec3& n) {
   if (h.norm() > 1e-6) bias_[static_cast<std::size_t>(target_)] += p_.tol_grasp * h.normalized();
 }
 
+Vec3 OperatorModel::seen_offset(const OperatorView& v) const {
+  Vec3 seen = v.objects[target_] - v.tcp;
+  seen.z() = 0;
+  return seen;
+}
+
+void OperatorModel::correct_aim(const Vec3& perceived, const Vec3& tcp, const Vec3& seen) {
+  Vec3 off = perceived - (tcp + seen);  // where it judged the object less where it saw it
+  off.z() = 0;
+  bias_[static_cast<std::size_t>(target_)] -= off;
+}
+
 void OperatorModel::begin_stop(const OperatorView& view) {
   // It stops, and what it had sent before goes with the stop.
   if (phase_ != Phase::Stopped) {
@@ -471,9 +483,8 @@ OperatorModel::Motion OperatorModel::descend(const OperatorView& view, const Vec
   const Vec3 e = goal - tcp;
   const double d = std::hypot(std::max(0.0, e.head<2>().norm() - capture()), e.z());
   // Down beside the object it sees how the object sits between the open fingers, as after the
-  // lift (relative, no depth bias).
-  Vec3 seen = view.objects[target_] - view.tcp;
-  seen.z() = 0;
+  // lift.
+  const Vec3 seen = seen_offset(view);
   const auto close = [&] {
     enter(Phase::Close, view.t);
     ++attempts_;
@@ -488,9 +499,7 @@ OperatorModel::Motion OperatorModel::descend(const OperatorView& view, const Vec
     // every look fought the re-aim for 80 s).
     if (seen.norm() > p_.tol_askew && centred_at_ != attempts_total_) {
       centred_at_ = attempts_total_;
-      Vec3 off = obj - (tcp + seen);
-      off.z() = 0;
-      bias_[static_cast<std::size_t>(target_)] -= off;
+      correct_aim(obj, tcp, seen);
       return m;
     }
     close();
@@ -530,12 +539,9 @@ OperatorModel::Motion OperatorModel::lift(const OperatorView& view, const Vec3& 
       // look's 2 mm noise is left out against a tolerance of centimetres). Beyond tol_askew the
       // object may slide out on the way: it puts it down and grasps again, its aim corrected by
       // what it saw (while it has attempts left; on the last it carries it as it is).
-      Vec3 seen = view.objects[target_] - view.tcp;
-      seen.z() = 0;
+      const Vec3 seen = seen_offset(view);
       if (seen.norm() > p_.tol_askew && attempts_ < p_.max_attempts) {
-        Vec3 off = perceived_object(view, target_) - (tcp + seen);  // where it sees it less where it is
-        off.z() = 0;
-        bias_[static_cast<std::size_t>(target_)] -= off;
+        correct_aim(perceived_object(view, target_), tcp, seen);
         put_down_ = true;
         ++askew_;
         enter(Phase::Descend, view.t);

@@ -252,6 +252,11 @@ class OperatorModel {
   bool held_off(double d, double t);
   void held_off_reset(double t);  // the held-off clock from now, no best distance yet
   void re_aim(const Vec3& n);
+  // The target's horizontal offset from the gripper's axis as it sees it between the fingers (two
+  // things side by side: no depth bias), and its aim corrected by it: perceived is where it judged
+  // the object, tcp + seen where it saw it.
+  Vec3 seen_offset(const OperatorView& v) const;
+  void correct_aim(const Vec3& perceived, const Vec3& tcp, const Vec3& seen);
 
   OperatorParams p_;
   const GraspScene& s_;
