@@ -48,7 +48,8 @@ PYBIND11_MODULE(_sabench, m) {
   static auto& run_error = py::pyb::register_exception<sa::RuntimeError>(m, "RunError", PyExc_RuntimeError);
   // Tried before those two: a message's bytes that are no UTF-8 (a path's) escaped, where pybind11's
   // strict decoding would raise the exception with no message at all.
-  py::pyb::register_exception_translator([](std::exception_ptr p) {
+  // pybind11's translator type takes the exception_ptr by value.
+  py::pyb::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-unnecessary-value-param)
     const auto raise = [](PyObject* type, const char* what) {
       PyObject* text = PyUnicode_DecodeUTF8(what, static_cast<Py_ssize_t>(std::strlen(what)), "backslashreplace");
       PyErr_SetObject(type, text);

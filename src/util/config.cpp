@@ -69,7 +69,7 @@ std::string key_at(const toml::node& n, const std::string& key, std::uint32_t li
 
 std::string toml_error_what(const std::string& text, std::uint32_t line, std::uint32_t column,
                             const std::string& description) {
-  const std::string syntax = "TOML syntax error: " + description;
+  std::string syntax = "TOML syntax error: " + description;
   // toml++ quotes a number out of range without its sign and underscores, and stops after it
   // (column is one past it): the number as written is read back from the text.
   std::size_t b = 0;

@@ -593,7 +593,7 @@ std::string partial_make(const std::string& path, const std::string& option, con
   const std::string what = option + " '" + path + "'";
   made = output_parents_make(path, option);
   output_dir_remove_stale(p.parent_path().string(), p.filename().string());
-  const std::string dir = hidden_sibling(p, ".partial-").string();
+  std::string dir = hidden_sibling(p, ".partial-").string();
   std::error_code ec;
   fs::remove_all(dir, ec);
   slot = slot_claim(dir, what);
