@@ -179,9 +179,15 @@ double OperatorModel::sigma_perc(const Vec3& n) const {
   return std::sqrt(p_.sigma_lateral * p_.sigma_lateral * (1 - c2) + p_.sigma_depth * p_.sigma_depth * c2);
 }
 
-Vec3 OperatorModel::perceived_object(const OperatorView& v, int k) {
-  return v.objects[k] + bias_[k] + p_.sigma_look * Vec3(n01_(rng_), n01_(rng_), n01_(rng_));
+// The draws are named: the arguments of one call are evaluated in an unspecified order (gcc right
+// to left, clang left to right), so Vec3(n01_(rng_), ...) gave one seed other trials under clang.
+// z, y, x is gcc's order, the one the reference results were recorded in.
+Vec3 OperatorModel::look_error() {
+  const double z = n01_(rng_), y = n01_(rng_), x = n01_(rng_);
+  return p_.sigma_look * Vec3(x, y, z);
 }
+
+Vec3 OperatorModel::perceived_object(const OperatorView& v, int k) { return v.objects[k] + bias_[k] + look_error(); }
 
 Vec3 OperatorModel::velocity_to(const Vec3& from, const Vec3& goal, double room, const Vec3& n, bool grasp) const {
   Vec3 v = k_fitts_ * (goal - from);
@@ -628,7 +634,7 @@ OperatorCommand OperatorModel::send(const Motion& m) {
 }
 
 OperatorCommand OperatorModel::step(const OperatorView& view) {
-  const Vec3 tcp = view.tcp + p_.sigma_look * Vec3(n01_(rng_), n01_(rng_), n01_(rng_));
+  const Vec3 tcp = view.tcp + look_error();
   const double room = perceive(view);
   // The tool's speed as it is seen move (motion is judged well; the position's bias cancels).
   if (view.t > 0) speed_ = (view.tcp - tcp_last_).norm() / dt_;

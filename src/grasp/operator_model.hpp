@@ -233,6 +233,8 @@ class OperatorModel {
   // pull) it relies on for the alignment only.
   double delegated() const { return a_.margin > 0 ? rho_ : 0.0; }
   Vec3 bias(double lateral, double depth);
+  // A look's error: sigma_look times three normal draws, taken in a fixed order.
+  Vec3 look_error();
   Vec3 perceived_object(const OperatorView& v, int k);
   double sigma_perc(const Vec3& n) const;
   // grasp: over the target's surroundings and in the descent (the tunnel at least tol_grasp wide;

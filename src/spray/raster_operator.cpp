@@ -73,7 +73,12 @@ std::vector<Vec2> operator_raster(const Rect& target, const RasterParams& p, std
     const double len = s[seg] - s[seg - 1];
     const double a = len > 0 ? (sk - s[seg - 1]) / len : 0.0;
     Vec2 pt = corners[seg - 1] + a * (corners[seg] - corners[seg - 1]);
-    if (p.noise > 0) pt += p.noise * Vec2(noise(rng), noise(rng));
+    if (p.noise > 0) {
+      // Named draws: a call's arguments are evaluated in an unspecified order (gcc's, v then u,
+      // recorded the reference; clang's is u then v).
+      const double dv = noise(rng), du = noise(rng);
+      pt += p.noise * Vec2(du, dv);
+    }
     h.push_back(pt);
   }
   return h;
