@@ -99,8 +99,11 @@ if(SABENCH_PYTHON)
     # the interpreter's own allocations that live until exit are not this project's leaks.
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libclang_rt.asan-x86_64.so
                     OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND python_env "LD_PRELOAD=${asan_runtime}"
-         "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:strict_string_checks=1")
+    set(asan_python "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:strict_string_checks=1")
+    list(APPEND python_env ${asan_python})
+    # The battery's Python cases too (its sabench runs have the runtime linked in: not for those).
+    string(REPLACE ";" " " asan_python "${asan_python}")
+    set_tests_properties(battery PROPERTIES ENVIRONMENT "SABENCH_TEST_PYTHON_ENV=${asan_python}")
   endif()
   set_tests_properties(python python_docs python_bench PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
 endif()

@@ -682,7 +682,9 @@ holds 2 "$w" "" "command log $tmp/rec16/commands_1.csv (recorded): key 'scene': 
 pymod="$(dirname "$sabench")/python"
 if [ -d "$pymod/sabench" ]; then
   py() {  # py EXPR: sabench.EXPR; InputError: its message on stderr, exit 2
-    (cd "$w" && PYTHONPATH="$pymod" /usr/bin/python3 -c "import sys, sabench
+    # Under the sanitizers (tests/CMakeLists.txt) the interpreter needs the ASan runtime preloaded.
+    # shellcheck disable=SC2086
+    (cd "$w" && PYTHONPATH="$pymod" env ${SABENCH_TEST_PYTHON_ENV:-} /usr/bin/python3 -c "import sys, sabench
 try: sabench.$1
 except sabench.InputError as e: sys.exit(f'{type(e).__name__}: {e}' if str(e) else 'InputError without a message')")
   }
