@@ -127,11 +127,15 @@ def main(sabench):
         check_columns("commands_1.csv", header(f"{tmp}/grasp/commands_1.csv"),
                       page["commands_<n>.csv (grasp): the operator's commands of trial n"][0])
         with open(f"{tmp}/grasp/commands_1.csv") as f:
-            head = [line for line in itertools.islice(f, 3)]
+            head = [line for line in itertools.islice(f, 4)]
         for tag in ("# sabench given: ", "# sabench config: "):
             line = next((h for h in head if h.startswith(tag)), None)
             if line is None or not isinstance(json.loads(line[len(tag):]), dict):
                 fail(f"commands_1.csv: no '{tag.strip()}' line with a JSON object above the header")
+        tag = "# sabench scene digest: "
+        line = next((h for h in head if h.startswith(tag)), "")
+        if not re.fullmatch(r"[0-9a-f]{16}", line[len(tag):].strip()):
+            fail(f"commands_1.csv: no '{tag.strip()}' line with 16 hex digits above the header")
 
         # thickness.csv: the geometry lines, nv rows of nu cells, and its thickness adds up to the
         # volume on the grid the run reports (sum h A).

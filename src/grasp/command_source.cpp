@@ -116,6 +116,12 @@ CommandLog command_log_read(const std::string& path) {
              "' is not followed by a JSON object on its line (what sabench records there); remove the "
              "line to replay the log without the config it names");
     }
+    if (const std::string t = trim(kLogScene); line.rfind(t, 0) == 0) {
+      log.scene_digest = trim(line.substr(t.size()));
+      if (log.scene_digest.size() != 16 || log.scene_digest.find_first_not_of("0123456789abcdef") != std::string::npos)
+        fail("'" + t + "' is followed by '" + text_cut(log.scene_digest, 40) +
+             "': expected 16 hex digits (what sabench records there); remove the line to replay the log without it");
+    }
     if (line.rfind("# sabench command log", 0) == 0 && log.about.empty()) log.about = line.substr(2);
     if (line.empty() || line[0] == '#') continue;
     if (!header) {
@@ -181,6 +187,7 @@ std::string command_log_format(const std::vector<LogRow>& rows, const CommandLog
   if (!log.about.empty() && log.about.find_first_of("\r\n") == std::string::npos) os << "# " << log.about << '\n';
   if (log.given.is_object()) os << kLogGiven << log.given.dump() << '\n';
   if (log.config.is_object()) os << kLogConfig << log.config.dump() << '\n';
+  if (!log.scene_digest.empty()) os << kLogScene << log.scene_digest << '\n';
   // The yaw column only for a log that turned the gripper: a translation-only log stays as before.
   const bool yaw = std::any_of(rows.begin(), rows.end(), [](const LogRow& r) { return r.wz != 0; });
   os << (yaw ? "t,vx,vy,vz,grip,wz\n" : "t,vx,vy,vz,grip\n");

@@ -12,10 +12,11 @@
 // header of the logs it records (commands_<n>.csv), each a JSON object on one line:
 //   # sabench given: {"mode": "modulation", "task.objects": 1, ...}   the keys the run was given
 //   # sabench config: {"mode": "modulation", "task": {...}, ...}     its effective config
+//   # sabench scene digest: 0123456789abcdef                         its scene's (robot/scene.hpp)
 // A replay takes the given keys for those it is not given itself, and warns naming every key whose
-// effective value differs from the recording (replay_config, replay_config_check in
-// grasp/grasp_operator.hpp). At cycle time t the last row with time <= t applies (sample and
-// hold); before the first row nothing moves; the log ends one cycle after its last row.
+// effective value differs from the recording, and its scene if that compiles to another model
+// (replay_config, replay_config_differences in grasp/grasp_operator.hpp). At cycle time t the last row with time <= t
+// applies (sample and hold); before the first row nothing moves; the log ends one cycle after its last row.
 #include <array>
 #include <memory>
 #include <string>
@@ -97,12 +98,14 @@ struct LogRow {
 struct CommandLog {  // NOLINT(bugprone-exception-escape): its members' moves (json, string, vector) do not throw
   std::vector<LogRow> rows;
   nlohmann::json given, config;  // flat {key: value} / the effective config, nested by its dots
+  std::string scene_digest;      // scene_digest of the scene it was recorded in ("" if it names none)
   std::string about;             // the first comment line ("sabench command log ...")
 };
 
 // Reads and validates a command log. InputError naming file:line and what was expected for an
 // unreadable or empty file, a wrong header, a malformed row, a non-finite number, a grip other than
-// 0/1, time going backwards, or a "# sabench given:" / "# sabench config:" line that is no JSON object.
+// 0/1, time going backwards, a "# sabench given:" / "# sabench config:" line that is no JSON object,
+// or a "# sabench scene digest:" that is not 16 hex digits.
 CommandLog command_log_read(const std::string& path);
 std::vector<LogRow> command_log_load(const std::string& path);  // the rows of command_log_read
 // Writes rows in the same format (17 significant digits, so a replay is exact), with the lines of
@@ -110,6 +113,7 @@ std::vector<LogRow> command_log_load(const std::string& path);  // the rows of c
 std::string command_log_format(const std::vector<LogRow>& rows, const CommandLog& log = {});
 inline constexpr const char* kLogGiven = "# sabench given: ";
 inline constexpr const char* kLogConfig = "# sabench config: ";
+inline constexpr const char* kLogScene = "# sabench scene digest: ";
 
 class LogReplay final : public CommandSource {
  public:

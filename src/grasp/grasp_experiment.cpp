@@ -104,7 +104,7 @@ std::unique_ptr<GraspSetup> grasp_setup(Settings& s, bool probe) {
   g->p.task.policy.grasp_offset = g->p.op.grasp_offset;
   g->p.task.policy.approach_height = g->p.op.approach_height;
   if (g->p.source.source == "replay")  // once, with every key resolved: what differs from the recording
-    for (const std::string& d : replay_config_differences(s, g->p.source.log))
+    for (const std::string& d : replay_config_differences(s, g->p.source.log, g->m.get()))
       std::fprintf(stderr, "sabench grasp: warning: replay of %s: %s\n", g->p.source.log.c_str(), d.c_str());
   const ClearanceModel geometry(g->scene, g->arm, g->p.env.clearance);
   g->cover_protrusion = geometry.protrusion();
@@ -454,9 +454,9 @@ class GraspRun final : public ExperimentJob {
                 side_by_side(start_, renderer->render(trial.env.forward(), p.common.render.camera)));
     if (p.cycles_csv == "all" || (p.cycles_csv == "first" && i == 0))
       write_text(out.file("trial_" + std::to_string(i + 1) + ".csv"), trial.rec.csv());
-    write_text(
-        out.file("commands_" + std::to_string(i + 1) + ".csv"),
-        command_log_format(trial.op.commands(), command_log_header(s_, i + 1, seed_ + static_cast<std::uint64_t>(i))));
+    write_text(out.file("commands_" + std::to_string(i + 1) + ".csv"),
+               command_log_format(trial.op.commands(),
+                                  command_log_header(s_, i + 1, seed_ + static_cast<std::uint64_t>(i), g_->m.get())));
     per_trial_.push_back(result_json(r));
     const GraspTally& c = r.tally;
     completed_ += r.completed ? 1 : 0;

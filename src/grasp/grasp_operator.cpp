@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <map>
 
+#include "robot/scene.hpp"
 #include "util/build_info.hpp"
 #include "util/error.hpp"
 #include "util/stats.hpp"
@@ -102,27 +103,35 @@ Config replay_config(const Config& given) {
   return c;
 }
 
-CommandLog command_log_header(const Settings& s, int trial, std::uint64_t seed) {
+CommandLog command_log_header(const Settings& s, int trial, std::uint64_t seed, const mjModel* scene) {
   const BuildInfo& b = build_info();
   CommandLog h;
   h.about = "sabench command log: trial " + std::to_string(trial) + " (seed " + std::to_string(seed) + "), sabench " +
             b.version + " at git revision " + b.git_revision + "; replay: sabench grasp --log FILE --out DIR";
   h.given = s.given();
   h.config = s.effective();
+  h.scene_digest = scene_digest(scene);
   return h;
 }
 
-std::vector<std::string> replay_config_differences(const Settings& s, const std::string& path) {
+std::vector<std::string> replay_config_differences(const Settings& s, const std::string& path, const mjModel* scene) {
   if (path.empty()) return {};  // command_source_make says what is missing
   const CommandLog log = command_log_read(path);
   if (!log.config.is_object())
     return {
         "the log records no config (written by hand or by an earlier sabench): it replays under this run's, "
         "which may not be the one it was recorded under"};
+  // The scene's content, not its name: the same file edited since is another scene.
+  std::vector<std::string> diff;
+  if (const std::string now = scene_digest(scene); log.scene_digest.empty())
+    diff.push_back("the log records no scene digest (recorded by an earlier sabench): " + scene_name(scene) +
+                   " may not be the one it was recorded in");
+  else if (now != log.scene_digest)
+    diff.push_back(scene_name(scene) + " differs from the one the log was recorded in (scene digest " + now +
+                   ", recorded " + log.scene_digest + "): the replay's results may differ from the recording's");
   std::map<std::string, nlohmann::json> was, now;
   flat(log.config, "", was);
   flat(s.effective(), "", now);
-  std::vector<std::string> diff;
   for (const auto& [k, v] : now) {
     if (replay_neutral(k)) continue;
     const auto w = was.find(k);

@@ -39,14 +39,15 @@ std::unique_ptr<CommandSource> command_source_make(const GraspSourceParams& p, c
 // log FILE (recorded)"; `given` itself where it is no replay or its log records none. InputError
 // for an unreadable log or a recorded value that is no config value.
 Config replay_config(const Config& given);
-// The log's header line for trial `trial` of a run with settings s and seed `seed`.
-CommandLog command_log_header(const Settings& s, int trial, std::uint64_t seed);
+// The log's header lines for trial `trial` of a run with settings s and seed `seed` in `scene`.
+CommandLog command_log_header(const Settings& s, int trial, std::uint64_t seed, const mjModel* scene);
 // The keys whose effective value in s differs from the log's recorded config ("# sabench
 // config:"), one sentence each ("mode is "direct", the log was recorded under "modulation""),
 // apart from those that change no replay (the command source itself, record.*, render.*); {"the
-// log records no config ..."} for a log without one. Empty: the replay runs under the config it
-// was recorded with.
-std::vector<std::string> replay_config_differences(const Settings& s, const std::string& path);
+// log records no config ..."} for a log without one; and a sentence if `scene` compiles to another
+// model than the one the log was recorded in (its scene_digest), or the log records no digest.
+// Empty: the replay runs under the config and in the scene it was recorded with.
+std::vector<std::string> replay_config_differences(const Settings& s, const std::string& path, const mjModel* scene);
 
 // What a trial's cycles say of the operator, into out (flat keys):
 //  - phase_time_<phase>_s: the time in each phase (approach, descend, close, lift, carry,

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "util/data_dir.hpp"
+#include "util/hash.hpp"
 #include "util/error.hpp"
 #include "util/output_dir.hpp"
 
@@ -93,6 +94,12 @@ ModelPtr scene_load(const std::string& name_or_path) {
   std::lock_guard<std::mutex> lock(g_names_lock);
   g_names[m.get()] = path;
   return m;
+}
+
+std::string scene_digest(const mjModel* m) {
+  std::string bytes(static_cast<std::size_t>(mj_sizeModel(m)), '\0');
+  mj_saveModel(m, nullptr, bytes.data(), static_cast<int>(bytes.size()));
+  return hash_hex(bytes);
 }
 
 DataPtr data_make(const mjModel* m) {

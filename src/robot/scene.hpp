@@ -29,6 +29,11 @@ ModelPtr scene_load(const std::string& name_or_path);
 
 DataPtr data_make(const mjModel* m);
 
+// A digest (16 hex digits, util/hash.hpp) of the compiled model, MuJoCo's binary form of it: what
+// the simulation is given, so an edit that compiles to the same model (a comment, the file moved)
+// keeps it, and a geom moved by 1 cm changes it. A command log records it (grasp/command_source.hpp).
+std::string scene_digest(const mjModel* m);
+
 // "scene 'PATH'" for a model from scene_load, else "scene": errors about a scene's content (a
 // missing joint, site, actuator) start with it, so they name the file.
 std::string scene_name(const mjModel* m);

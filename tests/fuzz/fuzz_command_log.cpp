@@ -54,7 +54,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   write(again, sa::command_log_format(rows, log));
   const sa::CommandLog back_log = sa::command_log_read(again);  // must not throw
-  check(back_log.given == log.given && back_log.config == log.config);
+  check(back_log.given == log.given && back_log.config == log.config && back_log.scene_digest == log.scene_digest);
   const std::vector<sa::LogRow>& back = back_log.rows;
   check(back.size() == rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i)
