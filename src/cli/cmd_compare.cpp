@@ -52,6 +52,8 @@ void run_compare(CompareArgs a) {
   if (!a.update && path_real(a.fresh) == path_real(a.ref))
     throw InputError("compare: the run '" + a.fresh + "' and the reference '" + a.ref +
                      "' are the same directory: a run matches itself; give the reference root as the second argument");
+  // Read under each sweep's lock, as merge reads its inputs: a sweep still writing is refused.
+  const std::vector<DirLock> reading = compare_lock(a.fresh), reading_ref = compare_lock(a.ref);
   // The report is written beside its path from the start, and moved into place at the end.
   const std::unique_ptr<OutputFile> report =
       a.report.empty() ? nullptr : std::make_unique<OutputFile>(a.report, kReportFormat, "--report");

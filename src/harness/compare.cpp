@@ -291,6 +291,12 @@ std::string Comparison::markdown() const {
   return out;
 }
 
+std::vector<DirLock> compare_lock(const std::string& root) {
+  std::vector<DirLock> locks;
+  for (const auto& n : sweeps_of(root)) locks.push_back(sweep_dir_lock_input(root + "/" + n, "compare"));
+  return locks;
+}
+
 Comparison reference_compare(const std::string& fresh, const std::string& ref, const CompareOptions& o) {
   if (!fs::is_directory(fresh)) throw InputError("compare: '" + fresh + "' is not a directory");
   if (!fs::is_directory(ref)) throw InputError("compare: the reference '" + ref + "' is not a directory");

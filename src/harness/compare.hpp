@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "harness/sweep_dir.hpp"
+
 namespace sa {
 
 struct CompareOptions {
@@ -39,6 +41,10 @@ struct Comparison {
   bool matches() const;          // every compared value equal or within tolerance, nothing missing on either side
   std::string markdown() const;  // a table and the verdict
 };
+
+// A shared lock on each sweep directory of root, held while compare reads it: InputError naming the
+// directory if a sweep or merge is writing into it (a sweep in progress is no result to compare).
+[[nodiscard]] std::vector<DirLock> compare_lock(const std::string& root);
 
 // Compares the sweeps of the reproduce root `fresh` with those of the reference root `ref`.
 Comparison reference_compare(const std::string& fresh, const std::string& ref, const CompareOptions& o = {});

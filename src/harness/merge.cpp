@@ -95,6 +95,23 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
                           (it->second.second.value("status", "") == "failed" && rec.value("status", "") != "failed");
       if (better) chosen[i] = {d, rec};
     }
+  // One sabench for every run kept, the inputs' and those already in --out (merged before).
+  std::pair<std::string, std::string> by;  // the first kept record's file, its sabench
+  const auto same_sabench = [&](const std::string& dir, const nlohmann::json& rec) {
+    if (rec.value("status", "") == "failed") return;
+    const std::string file = dir + "/runs/" + rec["id"].get<std::string>() + ".json", who = run_recorded_by(rec);
+    if (by.first.empty()) by = {file, who};
+    else if (who != by.second)
+      throw InputError(
+          "merge: '" + file + "' was recorded by " + who + ", '" + by.first + "' by " + by.second +
+          ": the runs of one sweep come from one sabench (its results are those of the build that ran "
+          "it); merge the runs of one sabench, into a new --out (sabench sweep FILE --shard I/N --fresh runs a "
+          "shard again)");
+  };
+  if (const auto existing = output_dir_exists(out, /*follow_link=*/true) ? sweep_dir_info(out) : std::nullopt;
+      existing && existing->value("hash", "") == first.value("hash", ""))
+    for (const auto& rec : run_records(out)) same_sabench(out, rec);
+  for (const auto& [i, src] : chosen) same_sabench(src.first, src.second);
   const bool created = fs::symlink_status(out, ec).type() == fs::file_type::not_found;
   const DirLock lock = sweep_dir_open_merge(out, first);
   try {

@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "harness/atomic_file.hpp"
+#include "util/build_info.hpp"
 #include "util/error.hpp"
 #include "util/output_dir.hpp"
 
@@ -148,13 +149,30 @@ std::string foreign_entry(const std::string& dir) {
   return "";
 }
 
-// Every record of dir must be the run of this sweep at its index.
+std::string identity(const std::string& version, const std::string& revision) {
+  return "sabench " + version + (revision == "unknown" ? " (git revision unknown)" : " at git revision " + revision);
+}
+
+// A record of a run that is kept (not failed, its directory has metrics.json): its results count.
+bool record_kept(const std::string& path, const nlohmann::json& rec) {
+  const fs::path rd = fs::path(path).parent_path() / fs::path(path).stem();
+  return rec.value("status", "") != "failed" && fs::is_regular_file(rd / "metrics.json");
+}
+
+// Every record of dir must be the run of this sweep at its index, and a kept one this sabench's.
 void check_records(const std::string& dir, const SweepFile& s, const std::vector<RunSpec>& runs) {
   for (const auto& path : record_files(dir)) {
     const auto rec = record_read(path);
     const auto index = (*rec)["index"].get<std::int64_t>();
-    if (index < static_cast<std::int64_t>(runs.size()) && (*rec)["key"] == runs[static_cast<std::size_t>(index)].key)
+    if (index < static_cast<std::int64_t>(runs.size()) && (*rec)["key"] == runs[static_cast<std::size_t>(index)].key) {
+      if (const std::string by = run_recorded_by(*rec); record_kept(path, *rec) && by != sabench_identity())
+        throw InputError("--out '" + dir + "' holds runs of another sabench: '" + path + "' was recorded by " + by +
+                         ", this is " + sabench_identity() +
+                         ". The runs of one sweep come from one sabench (its results are those of the build that "
+                         "ran it): pass --fresh to run them all again with this one, or another --out, or resume "
+                         "with the sabench that recorded them");
       continue;
+    }
     throw InputError(
         "--out '" + dir + "' holds runs of a different sweep: '" + path + "' has key " +
         (*rec)["key"].get<std::string>() + ", not that of run " + (*rec)["id"].get<std::string>() + " of " + s.path +
@@ -239,12 +257,18 @@ void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vect
   if (!output_dir_exists(dir, /*follow_link=*/true) || dir_empty(dir)) return;
   if (auto info = sweep_dir_info(dir)) {
     if (fresh) return;
-    if ((*info)["hash"] != s.hash)
+    if ((*info)["hash"] != s.hash) {
+      // The same sweep file's text: what changed is the config file it names (or the --quick form).
+      const bool same_text = info->value("text", "") == read_text(s.path) && info->value("quick", false) == s.quick;
       throw InputError("--out '" + dir + "' holds the results of a different sweep (" +
                        (*info)["sweep"].get<std::string>() + ", hash " + (*info)["hash"].get<std::string>() + "); " +
                        s.path + (s.quick ? " --quick" : "") + " now has hash " + s.hash +
+                       (same_text && !s.config.empty()
+                            ? " (its text is the same: the config file it names, '" + s.config + "', changed)"
+                            : "") +
                        ". Results of two sweep definitions are never mixed: pass another --out, or --fresh to discard "
                        "the old results");
+    }
     check_records(dir, s, runs);
     return;
   }
@@ -263,7 +287,9 @@ void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vect
   check_records(dir, s, runs);
 }
 
-DirLock sweep_dir_lock_input(const std::string& dir) { return lock_dir(dir, "merge: '" + dir + "'", /*shared=*/true); }
+DirLock sweep_dir_lock_input(const std::string& dir, const std::string& reader) {
+  return lock_dir(dir, reader + ": '" + dir + "'", /*shared=*/true);
+}
 
 DirLock sweep_dir_lock(const std::string& dir) {
   if (!output_dir_exists(dir, /*follow_link=*/true)) return {};
@@ -343,6 +369,16 @@ void run_discard(const std::string& dir, const RunSpec& r, int child_pid) {
   fs::remove_all(dir + "/runs/." + r.id + ".old-" + pid, ec);
   fs::remove(run_dir(dir, r) + ".json", ec);
 }
+
+std::string run_recorded_by(const nlohmann::json& record) {
+  const nlohmann::json ctx = record.value("context", nlohmann::json::object());
+  if (!ctx.is_object() || !ctx.contains("sabench") || !ctx["sabench"].is_string())
+    return "an sabench that recorded no version";
+  const nlohmann::json rev = ctx.value("git_revision", nlohmann::json("unknown"));
+  return identity(ctx["sabench"].get<std::string>(), rev.is_string() ? rev.get<std::string>() : "unknown");
+}
+
+std::string sabench_identity() { return identity(build_info().version, build_info().git_revision); }
 
 std::vector<nlohmann::json> run_records(const std::string& dir) {
   std::vector<nlohmann::json> out;

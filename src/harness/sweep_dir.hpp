@@ -46,9 +46,10 @@ void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vect
 
 // Locks dir if it exists (else an empty lock): InputError if another sweep or merge holds it.
 [[nodiscard]] DirLock sweep_dir_lock(const std::string& dir);
-// A shared lock on merge's input dir, held while it is read: InputError if a sweep or merge is
-// writing into it (the merge would copy a sweep in progress); a sweep into it meanwhile is refused.
-[[nodiscard]] DirLock sweep_dir_lock_input(const std::string& dir);
+// A shared lock on a sweep directory that `reader` ("merge", "compare") reads, held while it is
+// read: InputError if a sweep or merge is writing into it (the reader would take a sweep in
+// progress for its result); a sweep into it meanwhile is refused.
+[[nodiscard]] DirLock sweep_dir_lock_input(const std::string& dir, const std::string& reader = "merge");
 
 // sweep_dir_check, then creates dir, locks it unless `lock` is held already (InputError if another
 // sweep or merge holds it), checks again under the lock, with fresh removes this layout's files
@@ -76,6 +77,13 @@ void run_record_write(const std::string& dir, const RunSpec& r, const nlohmann::
 // Removes what a child that was stopped may have left: its partial directory (OutputDir's hidden
 // sibling named after the child's pid) and a stale record.
 void run_discard(const std::string& dir, const RunSpec& r, int child_pid);
+
+// The sabench that recorded a finished run (its record's context): "sabench VERSION at git revision
+// REV". The runs of one sweep directory come from one sabench: a resumed sweep (sweep_dir_check)
+// and a merge refuse records of another. Local changes (git_dirty) are not compared: a record
+// cannot name them, and a rebuild of the same revision must not be blocked (docs/reliability.md).
+std::string run_recorded_by(const nlohmann::json& record);
+std::string sabench_identity();  // this binary, in the same words
 
 // Every record in dir, by index: the finished runs (whose directory has metrics.json) and the
 // failed ones (status "failed": no usable result; they are run again by the next sweep).

@@ -14,6 +14,7 @@
 #include "util/hash.hpp"
 #include "util/config.hpp"
 #include "util/error.hpp"
+#include "util/keys.hpp"
 #include "util/output_dir.hpp"
 
 namespace sa {
@@ -259,10 +260,16 @@ void sweep_size_check(const Parser& p, const toml::table& root, const SweepFile&
                      "; shrink the grid, or set max_runs = N at the top of the sweep file if that many are meant");
 }
 
-// The hash covers what defines the runs, including the config file's content.
+// The hash covers what defines the runs, including the config file's keys and values (not its
+// comments or layout: a comment added there is the same sweep).
 std::string sweep_hash(const SweepFile& s) {
   std::string canon = "experiment=" + s.experiment + "\n";
-  if (!s.config.empty()) canon += "config=" + hash_hex(read_text(s.config)) + "\n";
+  if (!s.config.empty()) {
+    std::string values;
+    const Config c = Config::load(s.config);
+    for (const auto& [key, e] : c.entries()) values += key + "=" + value_text(e.value) + "\n";
+    canon += "config=" + hash_hex(values) + "\n";
+  }
   for (const auto& a : s.base) canon += "base:" + a.set() + "\n";
   for (const auto& g : s.grid) {
     canon += "grid:" + g.key + "=";

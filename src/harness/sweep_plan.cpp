@@ -1,5 +1,7 @@
 #include "harness/sweep_plan.hpp"
 
+#include <algorithm>
+
 #include "util/hash.hpp"
 
 namespace sa {
@@ -56,7 +58,10 @@ std::vector<std::string> run_args(const SweepFile& s, const RunSpec& r, const st
     argv.push_back("--set");
     argv.push_back(a.set());
   };
-  for (const auto& a : s.base) add_set(a);
+  // A key of [base] that the run's case or grid sets is given once, the run's value (two --set of a
+  // key are refused).
+  for (const auto& a : s.base)
+    if (std::none_of(r.params.begin(), r.params.end(), [&](const Assignment& p) { return p.key == a.key; })) add_set(a);
   for (const auto& a : r.params) add_set(a);
   return argv;
 }
