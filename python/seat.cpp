@@ -87,7 +87,7 @@ pyb::tuple Seat::reset(std::uint64_t seed) {
 }
 
 pyb::tuple Seat::step(const Array& action) {
-  if (!started_) throw InputError("step: call reset first");
+  if (!started_) throw InputError("step: no episode (none was started, or close ended it): call reset first");
   if (ended_) throw InputError("step: the episode has ended (terminated or truncated): call reset");
   if (action.size() != static_cast<pyb::ssize_t>(act_.size()))
     throw InputError("step: action of " + std::to_string(action.size()) + " numbers: expected " +
@@ -117,6 +117,7 @@ void Seat::advance(bool go) {
 }
 
 void Seat::close() {
+  started_ = false;  // a step after close has no episode (it waited for ever for the stopped thread)
   if (!thread_.joinable()) return;
   rv_.abort();
   pyb::gil_scoped_release free;

@@ -166,8 +166,33 @@ TEST(Config, AnInlineTableSetNamesTheSetString) {
   c.set("task={psi=0}");
   const std::string msg = error_of([&] { (void)Settings(sc, c, "test"); });
   EXPECT_NE(msg.find("--set task={psi=0}: key 'task.psi': value 0 is out of range"), std::string::npos) << msg;
-  c.set("task.psi=0.2");  // replaces the key and everything under it
-  EXPECT_DOUBLE_EQ(read(Settings(sc, c, "test")).psi, 0.2);
+  c.set("task.psi=0");  // the same value again: one value
+  EXPECT_NE(error_of([&] {
+              c.set("task.psi=0.2");
+            }).find("--set task.psi=0.2 and --set task.psi=0 give the key 'task.psi' two values: give it once"),
+            std::string::npos);
+}
+
+// Two --set of one key: one value given twice is one value; two values are refused (the last won in
+// silence), and so is a table that drops a key another --set gave. A config file's value is what
+// --set overrides.
+TEST(Config, TwoSetsOfOneKeyWithTwoValuesAreRefused) {
+  Config c;
+  c.set("task.psi=0.2");
+  c.set("task.psi=0.2");
+  EXPECT_NE(error_of([&] {
+              c.set("task.psi=0.3");
+            }).find("--set task.psi=0.3 and --set task.psi=0.2 give the key 'task.psi' two values: give it once"),
+            std::string::npos);
+  c.set("task.standoff=0.3");
+  EXPECT_NE(error_of([&] {
+              c.set("task={psi=0.2}");
+            }).find("--set task={psi=0.2} replaces the key 'task.standoff' that --set task.standoff=0.3 gives"),
+            std::string::npos);
+  Config f;
+  f.put("task.psi", 0.25, "cfg.toml:2");
+  f.set("task.psi=0.3");
+  EXPECT_EQ(std::get<double>(f.entries().at("task.psi").value), 0.3);
 }
 
 TEST(Config, ResolvedValuesAreCheckedLikeGivenOnes) {

@@ -39,6 +39,7 @@ if not os.environ.get("SABENCH_DATA_DIR") and _data_dir():
 from . import _sabench  # noqa: E402
 from ._sabench import ArbiterInput, InputError, RunError  # noqa: E402,F401
 from .run import Run, run, experiments, schema  # noqa: E402,F401
+from .run import name_str as _name_str  # noqa: E402
 from .env import Box, GraspEnv, SprayEnv  # noqa: E402,F401
 from .results import Sweep, load  # noqa: E402,F401
 from . import pilots  # noqa: E402,F401
@@ -56,6 +57,9 @@ def register_arbiter(name, fn, meaning="", policy=(), assists=True):
     it changes the operator's command (what a simulated operator told "arbiter" is told). Do not
     keep x: it is the same object every cycle. Registering a name again replaces its function.
     """
+    _name_str(name, "register_arbiter: name")
+    if not callable(fn):
+        raise InputError(f"register_arbiter: fn {fn!r:.80}: expected a function of ArbiterInput returning u_t")
     _sabench.register_arbiter(name, fn, meaning, list(policy), assists)
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from . import _sabench
 from ._table import table
-from .run import config_dict, seed_int
+from .run import config_dict, name_str, seed_int
 
 
 class Box:
@@ -83,7 +83,14 @@ class _Env:
     def step(self, action):
         """One control cycle. Returns (observation, reward, terminated, truncated, info). The action
         is clipped into action_space's bounds."""
-        return self._core.step(np.asarray(action, dtype=np.float64).reshape(-1))
+        try:
+            if action is None:
+                raise TypeError("None")
+            a = np.asarray(action, dtype=np.float64).reshape(-1)
+        except (TypeError, ValueError) as e:  # numpy's own words would not say which call or what
+            raise _sabench.InputError(f"step: action {str(action)[:60]!r} is not {len(self.action_space.low)} numbers "
+                             f"({e})") from None
+        return self._core.step(a)
 
     def record(self):
         """The episode's per-cycle record so far (the run's CSV columns, docs/fields.md)."""
@@ -110,7 +117,7 @@ class GraspEnv(_Env):
     """
 
     def __init__(self, seat="operator", config=None):
-        super().__init__(_sabench.GraspSeat(config_dict(config), seat), seat)
+        super().__init__(_sabench.GraspSeat(config_dict(config), name_str(seat, "seat")), seat)
         self.order = list(self._core.order)  # the objects to clear (indices of obj<k>), in task.order
         if seat == "operator":
             n = (len(self._core.observation_low) - 9) // 4
@@ -149,7 +156,7 @@ class SprayEnv(_Env):
     """
 
     def __init__(self, seat="arbiter", config=None):
-        super().__init__(_sabench.SpraySeat(config_dict(config), seat), seat)
+        super().__init__(_sabench.SpraySeat(config_dict(config), name_str(seat, "seat")), seat)
         self.standoff = self._core.standoff            # delta*, m (StandoffDist's target)
         self.avoid_radius = self._core.avoid_radius    # r of the constraint's rows, m
         self.approach_cycles = self._core.approach_cycles

@@ -42,6 +42,23 @@ def config_dict(config):
     return dict(config)
 
 
+def name_str(value, what, names=None):
+    """value as a name: InputError for anything but a str (pybind11 would dump its signatures)."""
+    if not isinstance(value, str):
+        raise _sabench.InputError(f"{what} {value!r:.80}: expected its name"
+                                  + (f", one of {', '.join(names)}" if names else " (a str)"))
+    return value
+
+
+def out_path(out):
+    """out as --out takes it: a str, bytes or os.PathLike; InputError naming it otherwise."""
+    try:
+        return os.fspath(out)
+    except TypeError:
+        raise _sabench.InputError(f"out {out!r:.80}: expected a path (str, bytes or pathlib.Path), "
+                                  "as the command line's --out") from None
+
+
 def seed_int(seed):
     """seed as the command line's --seed takes it: an integer from 0 to 2^64 - 1 (1.5 is no seed)."""
     try:
@@ -62,13 +79,12 @@ def run(experiment, config=None, seed=1, out=None, progress=False):
     line's --out), else into a temporary directory that is removed. InputError (a ValueError)
     for a bad key or value, naming it; nothing is written then.
     """
-    if not isinstance(experiment, str):
-        raise _sabench.InputError(f"experiment {experiment!r:.80}: expected its name, one of "
-                                  f"{', '.join(_sabench.experiments())}")
+    name_str(experiment, "experiment", _sabench.experiments())
     config, seed = config_dict(config), seed_int(seed)
     if out is not None:
-        m, records, failure = _sabench.run(experiment, config, seed, os.fspath(out), progress)
-        return Run(json.loads(m), records, failure, os.fspath(out))
+        out = out_path(out)
+        m, records, failure = _sabench.run(experiment, config, seed, out, progress)
+        return Run(json.loads(m), records, failure, out)
     with tempfile.TemporaryDirectory(prefix="sabench-") as tmp:
         m, records, failure = _sabench.run(experiment, config, seed, os.path.join(tmp, "run"), progress)
     return Run(json.loads(m), records, failure, None)

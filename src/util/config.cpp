@@ -343,15 +343,30 @@ void Config::set(const std::string& assignment) {
   if (parsed.size() != 1)  // "1\nw = 2" parses as two keys: one value was asked for
     throw InputError("--set '" + text_cut(assignment) + "': expected a single value");
 
-  // The key and everything under it are replaced.
-  for (auto it = entries_.lower_bound(key); it != entries_.end() && it->first.rfind(key, 0) == 0;)
-    it = it->first.size() == key.size() || it->first[key.size()] == '.' ? entries_.erase(it) : std::next(it);
   std::map<std::string, Entry> flat;
   toml::table wrapped;
   wrapped.insert_or_assign(key, *parsed.get("v"));
   // An inline table (--set 'task={psi=0}') flattens under the key; every part names this --set.
   flatten(
       wrapped, "", "", [&](const toml::node&) -> std::string { return std::string(origin); }, flat);
+  // The key and everything under it are replaced: a config file's value, never another --set's
+  // (two --set of one key with two values are one too many; the last used to win in silence).
+  for (auto it = entries_.lower_bound(key); it != entries_.end() && it->first.rfind(key, 0) == 0;) {
+    if (it->first.size() != key.size() && it->first[key.size()] != '.') {
+      ++it;
+      continue;
+    }
+    if (it->second.origin.rfind("--set ", 0) == 0) {
+      const auto again = flat.find(it->first);
+      if (again == flat.end())
+        throw InputError(origin + " replaces the key '" + it->first + "' that " + it->second.origin +
+                         " gives: give each key once");
+      if (!(again->second.value == it->second.value))
+        throw InputError(origin + " and " + it->second.origin + " give the key '" + it->first +
+                         "' two values: give it once");
+    }
+    it = entries_.erase(it);
+  }
   for (auto& [k, e] : flat) entries_[k] = std::move(e);
 }
 

@@ -249,6 +249,7 @@ std::string kind_of(const fs::file_status& st) {
 fs::path normal_path(const std::string& path) {
   std::error_code ec;
   fs::path p = fs::absolute(path, ec);
+  if (ec) output_path_check(path, "'" + path + "'");  // the working directory is gone: says so
   while (p != p.root_path() && (p.filename().empty() || p.filename() == ".")) p = p.parent_path();
   if (p.filename() == "..") throw InputError("--out '" + path + "': give the directory by its name, not by '..'");
   return p;
@@ -361,6 +362,9 @@ void output_path_check(const std::string& path, const std::string& what, bool si
     throw InputError(what + ": the path is not valid UTF-8: expected a UTF-8 path (sabench records it in JSON)");
   std::error_code ec;
   const fs::path p = fs::absolute(path, ec);
+  if (ec)  // getcwd fails: the working directory was deleted (a relative path would name nothing)
+    throw InputError(what + ": a relative path, and the working directory cannot be found (" + ec.message() +
+                     "; was it deleted?): give an absolute path, or change to a directory that exists");
   const std::string too_long = what + ": the path is too long: ";
   if (p.string().size() > kPathMax)
     throw InputError(too_long + std::to_string(p.string().size()) + " characters as an absolute path" +
@@ -654,27 +658,28 @@ void OutputDir::commit() {
   } catch (const InputError& e) {
     throw RuntimeError(std::string(e.what()) + " (it changed while the run went on; nothing was replaced)");
   }
+  // Named as the user gave it (compare has no --out: its reference is "the reference").
+  const std::string what = (kind_ == OutputKind::Reference ? "the reference '" : "--out '") + dir_ + "'";
   fs::path old;
   {
     // The two renames are not interrupted by SIGINT/SIGTERM/SIGHUP in this thread; a handler
     // running in another thread waits for them (kCommitting).
     const SignalsBlocked blocked;
     Slot* s = slot_ >= 0 ? &g_slots[slot_] : nullptr;
-    if (status_of(p, false, "--out '" + dir_ + "'").type() != fs::file_type::not_found)
-      old = hidden_sibling(p, ".old-");
+    if (status_of(p, false, what).type() != fs::file_type::not_found) old = hidden_sibling(p, ".old-");
     if (s && old.string().size() < kPath) std::memcpy(s->old, old.c_str(), old.string().size() + 1);
     if (s) s->state.store(kCommitting);
     ec.clear();
     if (!old.empty()) fs::rename(p, old, ec);
     if (ec) {
       if (s) s->state.store(kWriting);
-      throw RuntimeError("--out '" + dir_ + "': cannot replace the old results: " + ec.message());
+      throw RuntimeError(what + ": cannot replace the old results: " + ec.message() + "; it is as it was");
     }
     fs::rename(tmp_, p, ec);
     if (ec) {
       if (!old.empty()) fs::rename(old, p);  // put the old results back
       if (s) s->state.store(kWriting);
-      throw RuntimeError("--out '" + dir_ + "': cannot move the results into place: " + ec.message());
+      throw RuntimeError(what + ": cannot move the results into place: " + ec.message() + "; it is as it was");
     }
     committed_ = true;
     if (s) s->state.store(kCommitted);
