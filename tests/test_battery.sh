@@ -698,4 +698,119 @@ else
   echo "skip: the Python module is not built"
 fi
 
+echo "--- 17. eighth round (issue 19): the scene a log was recorded in, one sabench per sweep, compare's lock, new inputs"
+# A replay says before the trials when its scene compiles to another model than the recorded one
+# (its digest); a comment added or the same scene unchanged says nothing.
+mkdir -p "$tmp/sc17" && cp "$scenes"/*.xml "$tmp/sc17/"
+"$sabench" grasp --set task.objects=1 --trials 1 --set render.enabled=false --set run.time_limit=2 --set "scene=$tmp/sc17/grasp.xml" \
+  --quiet --out "$tmp/rec17" >/dev/null 2>&1 || fail "the recording for the replay failed"
+log17=$tmp/rec17/commands_1.csv
+grep -qE '^# sabench scene digest: [0-9a-f]{16}$' "$log17" || fail "the command log records no scene digest: $(head -n 5 "$log17")"
+replay_says() {  # replay_says WHAT PATTERN|'' : grasp --check --log of the recording warns PATTERN (or nothing)
+  cases=$((cases + 1))
+  local err rc
+  err=$("$sabench" grasp --check --log "$log17" 2>&1 >/dev/null)
+  rc=$?
+  if [ $rc -ne 0 ]; then fail "$1: exit $rc: $err"
+  elif [ -z "$2" ] && [ -n "$err" ]; then fail "$1: a warning: $err"
+  elif [ -n "$2" ] && ! grep -qF -- "$2" <<<"$err"; then fail "$1: no '$2': $err"
+  else echo "ok: [0] $1"; fi
+}
+replay_says "a replay in the scene it was recorded in says nothing" ""
+echo '<!-- a note -->' >>"$tmp/sc17/grasp.xml"
+replay_says "a comment added to the scene changes no model: nothing said" ""
+sed -i 's|name="obstacle_1" type="box" size="0.02 0.02 0.09" pos="0.52 |name="obstacle_1" type="box" size="0.02 0.02 0.09" pos="0.53 |' "$tmp/sc17/grasp.xml"
+replay_says "a geom moved by 1 cm: the scene named, both digests" \
+  "warning: replay of $log17: scene '$tmp/sc17/grasp.xml' differs from the one the log was recorded in (scene digest "
+# ... before the work: the warning is the first line, and the replay runs (exit 0).
+cases=$((cases + 1))
+"$sabench" grasp --log "$log17" --quiet --out "$w/rp17" >"$tmp/rp17.out" 2>"$tmp/rp17.err"
+rc=$?
+if [ $rc -ne 0 ] || ! head -n 1 "$tmp/rp17.err" | grep -qF "differs from the one the log was recorded in"; then
+  fail "replay in a changed scene: exit $rc: $(cat "$tmp/rp17.err")"
+else echo "ok: [0] the replay in a changed scene warns first, then runs"; fi
+sed 's/^# sabench scene digest: .*/# sabench scene digest: xyz/' "$log17" >"$tmp/bad_digest.csv"
+holds 2 "$w" "" "command log $tmp/bad_digest.csv:4: '# sabench scene digest:' is followed by 'xyz': expected 16 hex digits" -- \
+  "$sabench" grasp --check --log "$tmp/bad_digest.csv"
+# The runs of one sweep come from one sabench: a record of another git revision is refused in a
+# resume and in a merge (naming the record and both); a rebuild of the same revision (another
+# compiler, host, local changes) resumes.
+rev0=0000000000000000000000000000000000000000
+rm -rf "$tmp/sw17" && cp -r "$tmp/sw" "$tmp/sw17" && sed -i "s/\"git_revision\": \"[^\"]*\"/\"git_revision\": \"$rev0\"/" "$tmp/sw17/runs/0001.json"
+holds 2 "$tmp/sw17" "" "--out '$tmp/sw17' holds runs of another sabench: '$tmp/sw17/runs/0001.json' was recorded by sabench" \
+  "at git revision $rev0, this is sabench" "pass --fresh to run them all again with this one" -- "$sabench" sweep "$tiny" --out "$tmp/sw17"
+rm -rf "$tmp/sw17a" "$tmp/sw17b" && cp -r "$tmp/sw" "$tmp/sw17a" && cp -r "$tmp/sw17" "$tmp/sw17b"
+rm -r "$tmp/sw17a/runs/0001" "$tmp/sw17a/runs/0001.json" "$tmp/sw17b/runs/0000" "$tmp/sw17b/runs/0000.json"
+holds 2 "$w" "" "merge: '$tmp/sw17b/runs/0001.json' was recorded by sabench" "at git revision $rev0, '$tmp/sw17a/runs/0000.json' by sabench" \
+  "the runs of one sweep come from one sabench" -- "$sabench" merge "$tmp/sw17a" "$tmp/sw17b" --out "$w/m17"
+rm -rf "$tmp/sw17c" && cp -r "$tmp/sw" "$tmp/sw17c"
+sed -i -e 's/"git_dirty": [a-z]*/"git_dirty": true/' -e 's/"compiler": "[^"]*"/"compiler": "clang 14"/' -e 's/"host": "[^"]*"/"host": "elsewhere"/' "$tmp/sw17c/runs/0001.json"
+holds 0 "$tmp/sw17c/runs" "" -- "$sabench" sweep "$tiny" --out "$tmp/sw17c"
+# compare reads a sweep under its lock, as merge does: a sweep still writing is refused, and
+# --update changes nothing.
+holds 2 "$R" "" "compare: '$tmp/F/tiny' is in use: a sabench sweep or merge is writing into it" -- flock -x "$tmp/F/tiny" "$sabench" compare "$tmp/F" "$R"
+holds 2 "$R" "" "compare: '$tmp/F/tiny' is in use" -- flock -x "$tmp/F/tiny" "$sabench" compare "$tmp/F" "$R" --update
+# One value per key on the command line: two --set of one key with two values (the last won), or a
+# table dropping a key another --set gave; the same value twice is one. A sweep's [base] key that its
+# grid sets is passed once.
+holds 2 "$w" "" "--set task.psi=0.3 and --set task.psi=0.2 give the key 'task.psi' two values: give it once" -- \
+  "${spray[@]}" --check --set task.psi=0.2 --set task.psi=0.3
+holds 0 "$w" "" -- "${spray[@]}" --check --set task.psi=0.2 --set task.psi=0.2
+holds 2 "$w" "" "--set task={psi=0.2} replaces the key 'task.standoff' that --set task.standoff=0.3 gives: give each key once" -- \
+  "${spray[@]}" --check --set task.standoff=0.3 --set 'task={psi=0.2}'
+sed 's/^\[base\]$/&\nmode = "constraint"/' "$tiny" >"$tmp/base17.toml"
+holds 0 "$w" bg17 -- "$sabench" sweep "$tmp/base17.toml" --out "$w/bg17" --quiet
+[ "$(grep -o -- 'mode=' "$w/bg17/runs/0000.json" | wc -l)" = 1 ] || fail "a [base] key the grid sets was passed twice: $(grep command "$w/bg17/runs/0000.json")"
+# A sweep's config file: a comment added there is the same sweep (it was refused as another); an edited
+# value is refused naming the file.
+printf '[task]\npsi = 0.25\n' >"$tmp/cfg17.toml"
+printf 'experiment = "spray"\nconfig = "cfg17.toml"\n[base]\n"render.enabled" = false\n"operator.points" = 20\n"operator.rows" = 1\n"run.approach_cycles" = 5\n' >"$tmp/cs17.toml"
+"$sabench" sweep "$tmp/cs17.toml" --out "$tmp/cs17" --quiet >/dev/null 2>&1 || fail "the sweep with a config file failed"
+printf '# tuned\n[task]\npsi = 0.25  # as before\n' >"$tmp/cfg17.toml"
+holds 0 "$tmp/cs17/runs" "" -- "$sabench" sweep "$tmp/cs17.toml" --out "$tmp/cs17" --quiet
+printf '[task]\npsi = 0.3\n' >"$tmp/cfg17.toml"
+holds 2 "$tmp/cs17" "" "(its text is the same: the config file it names, '$tmp/cfg17.toml', changed)" -- "$sabench" sweep "$tmp/cs17.toml" --out "$tmp/cs17"
+# A relative output path with the working directory deleted (output_parents_make looped for ever).
+mkdir "$tmp/gone17"
+(cd "$tmp/gone17" && rmdir "$tmp/gone17" &&
+  holds 2 "$w" "" "--out 'x': a relative path, and the working directory cannot be found" "give an absolute path" -- timeout 60 "${spray[@]}" --out x) ||
+  failures=$((failures + 1))
+cases=$((cases + 1))
+# A grasping run's trial seeds seed + n - 1 stay within 2^64 - 1 (trial 2 of 2^64 - 1 wrapped to 0).
+holds 2 "$w" "" "seed 18446744073709551615 with 2 trials: trial n has seed + n - 1, past 2^64 - 1; expected a seed of at most 18446744073709551614" -- \
+  "$sabench" grasp --check --seed 18446744073709551615 --trials 2
+# A reference that cannot be replaced is named as the reference (was --out); it stays as it was.
+rm -rf "$tmp/R17" && cp -r "$R" "$tmp/R17"
+if chattr +i "$tmp/R17" 2>/dev/null; then
+  holds 1 "$tmp/R17" "" "the reference '$tmp/R17': cannot replace the old results" "it is as it was" -- "$sabench" compare "$tmp/F" "$tmp/R17" --update
+  chattr -i "$tmp/R17"
+else
+  echo "skip: chattr +i is not available here"
+fi
+# SIGTERM during a merge into a new directory: it stops between two runs, says so, and leaves nothing
+# (a half-merged directory and a hidden copy stayed, exit 143 without a word).
+rm -rf "$tmp/sw17m" && cp -r "$tmp/sw" "$tmp/sw17m" && mkdir "$tmp/sw17m/runs/0001/many"
+(cd "$tmp/sw17m/runs/0001/many" && seq 20000 | xargs touch)
+before=$(snap "$w")
+env --default-signal=TERM "$sabench" merge "$tmp/sw17m" --out "$w/m17" >/dev/null 2>"$tmp/m17.err" &
+pid=$!
+for _ in $(seq 3000); do [ -e "$w/m17/runs/0000.json" ] && break; sleep 0.01; done
+kill -TERM $pid
+wait $pid
+stopped $? 143 "$tmp/m17.err" "sabench: interrupted by SIGTERM: the merge stopped between two runs; --out '$w/m17' was new and is removed" \
+  "SIGTERM during a merge: no half-merged directory"
+# Python: a step after close waited for ever; an action, a seat, an out or an arbiter function of the
+# wrong kind is an InputError naming it (numpy's words, pybind11's signature dump).
+if [ -d "$pymod/sabench" ]; then
+  g17='GraspEnv("operator", {"task.objects": 1, "run.time_limit": 2})'
+  printf 'import sys, sabench\ne = sabench.%s\ne.reset(seed=1)\ne.close()\ntry:\n    e.step([0, 0, 0, 0])\nexcept sabench.InputError as x:\n    sys.exit(f"InputError: {x}")\n' \
+    "$g17" >"$tmp/closed17.py"
+  holds 1 "$w" "" "InputError: step: no episode (none was started, or close ended it): call reset first" -- \
+    env PYTHONPATH="$pymod" timeout 60 /usr/bin/python3 "$tmp/closed17.py"
+  holds 1 "$w" "" "InputError: step: action 'abcd' is not 4 numbers" -- py "$g17.step('abcd')"
+  holds 1 "$w" "" "InputError: seat None: expected its name (a str)" -- py "GraspEnv(None, {})"
+  holds 1 "$w" "" "InputError: out 3: expected a path (str, bytes or pathlib.Path)" -- py "run('spray', $c16, out=3)"
+  holds 1 "$w" "" "InputError: register_arbiter: fn 3: expected a function of ArbiterInput" -- py "register_arbiter('mine', 3)"
+fi
+
 finish test_battery

@@ -1,6 +1,7 @@
 // sabench merge: join shard outputs of one sweep into one directory (runs, runs.csv, summary.json).
 // Exit status 1 when runs are missing (the merged directory is still written and can be completed
 // with `sabench sweep FILE --out OUT`), unless --allow-incomplete.
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -22,6 +23,17 @@ struct MergeArgs {
 
 void run_merge(const MergeArgs& a) {
   const MergeOutcome m = sweep_merge(a.inputs, a.out, a.quiet);
+  if (m.signal) {
+    std::cerr << "sabench: interrupted by "
+              << (m.signal == SIGINT    ? "SIGINT"
+                  : m.signal == SIGTERM ? "SIGTERM"
+                                        : "SIGHUP")
+              << ": the merge stopped between two runs; --out '" << a.out << "' "
+              << (std::filesystem::exists(a.out) ? "holds the runs merged so far (merge again to complete it)"
+                                                 : "was new and is removed")
+              << "\n";
+    std::exit(128 + m.signal);
+  }
   std::cout << "merge: " << m.merged << " of " << m.total << " runs from " << a.inputs.size() << " director"
             << (a.inputs.size() == 1 ? "y" : "ies") << " -> " << a.out << "\n";
   if (m.missing.empty()) return;

@@ -119,13 +119,15 @@ void shorthand_set(RunOptions& o, std::size_t given, const std::string& flag, co
   } catch (const InputError&) {  // load_config reports it
   }
   theirs.set(assignment);
+  bool given_already = !theirs.entries().empty();
   for (const auto& [key, e] : theirs.entries()) {
     const auto it = mine.entries().find(key);
     if (it != mine.entries().end() && !same(it->second.value, e.value))
       throw InputError(text_cut(flag) + " and " + it->second.origin + " give the key '" + key +
                        "' two values: give it once");
+    given_already = given_already && it != mine.entries().end();
   }
-  o.sets.push_back(assignment);
+  if (!given_already) o.sets.push_back(assignment);  // a --set gave it (maybe spelled otherwise): once
 }
 
 CLI::Validator path_arg(bool output) {

@@ -428,7 +428,13 @@ class GraspTrialRun final : public ExperimentTrial {
 
 class GraspRun final : public ExperimentJob {
  public:
-  GraspRun(Settings& s, std::uint64_t seed, bool check_only) : s_(s), seed_(seed), g_(grasp_setup(s, !check_only)) {}
+  GraspRun(Settings& s, std::uint64_t seed, bool check_only) : s_(s), seed_(seed), g_(grasp_setup(s, !check_only)) {
+    // Trial n has seed + n - 1: past 2^64 - 1 it would wrap to 0, another run's first trial.
+    if (const auto more = static_cast<std::uint64_t>(g_->p.common.trials - 1); seed > UINT64_MAX - more)
+      throw InputError("seed " + std::to_string(seed) + " with " + std::to_string(more + 1) +
+                       " trials: trial n has seed + n - 1, past 2^64 - 1; expected a seed of at most " +
+                       std::to_string(UINT64_MAX - more));
+  }
 
   const mjModel* model() const override { return g_->m.get(); }
   const CommonParams& common() const override { return g_->p.common; }

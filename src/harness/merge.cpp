@@ -8,6 +8,7 @@
 #include "harness/atomic_file.hpp"
 #include "harness/sweep_dir.hpp"
 #include "harness/sweep_results.hpp"
+#include "harness/sweep_run.hpp"
 #include "util/error.hpp"
 #include "util/output_dir.hpp"
 #include "util/progress.hpp"
@@ -19,8 +20,9 @@ namespace fs = std::filesystem;
 namespace {
 
 void copy_dir_atomic(const fs::path& from, const fs::path& to) {
+  // Named as OutputDir names its partial sibling: a sweep into out removes it if this merge died.
   const fs::path tmp =
-      to.parent_path() / (std::string(".") + to.filename().string() + ".merge-" + std::to_string(getpid()));
+      to.parent_path() / (std::string(".") + to.filename().string() + ".partial-" + std::to_string(getpid()));
   std::error_code ec;
   fs::remove_all(tmp, ec);
   fs::copy(from, tmp, fs::copy_options::recursive, ec);
@@ -114,8 +116,11 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
   for (const auto& [i, src] : chosen) same_sabench(src.first, src.second);
   const bool created = fs::symlink_status(out, ec).type() == fs::file_type::not_found;
   const DirLock lock = sweep_dir_open_merge(out, first);
+  const SignalScope signals;  // a signal stops the merge between two runs
   try {
-    return merge_into(out, first, chosen, quiet);
+    MergeOutcome m = merge_into(out, first, chosen, quiet);
+    if (m.signal && created) fs::remove_all(out, ec);  // nothing half-merged is left of a new directory
+    return m;
   } catch (...) {
     if (created) fs::remove_all(out, ec);  // a merge that failed part-way leaves no new directory behind
     throw;
@@ -133,6 +138,7 @@ MergeOutcome merge_into(const std::string& out, const nlohmann::json& first,
   Progress bar(static_cast<double>(chosen.size()), "merge " + first.value("sweep", std::string()), "runs", quiet);
   double done = 0;
   for (const auto& [i, src] : chosen) {
+    if ((m.signal = sweep_signal_received())) break;
     bar.update(done++);
     const auto& [d, rec] = src;
     const std::string id = rec["id"].get<std::string>();
@@ -147,6 +153,11 @@ MergeOutcome merge_into(const std::string& out, const nlohmann::json& first,
   }
   bar.update(done);
   bar.finish();
+  if (!m.signal) m.signal = sweep_signal_received();  // during the last run's copy
+  if (m.signal) {
+    sweep_results_write(out);  // an existing directory stays a whole sweep directory (a new one goes)
+    return m;
+  }
   const size_t width = std::max<size_t>(4, std::to_string(m.total ? m.total - 1 : 0).size());
   for (int i = 0; i < m.total; ++i) {
     auto it = chosen.find(i);

@@ -33,27 +33,6 @@ void on_signal(int sig) {
   if (!g_signal) g_signal = sig;
 }
 
-// Installs the handlers (SIGINT, SIGTERM, SIGHUP) for the sweep's lifetime and restores the
-// previous ones after.
-class SignalScope {
- public:
-  SignalScope() {
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &sa, &old_[k]);
-  }
-  ~SignalScope() {
-    for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &old_[k], nullptr);
-  }
-  SignalScope(const SignalScope&) = delete;
-  SignalScope& operator=(const SignalScope&) = delete;
-
- private:
-  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
-  struct sigaction old_[3]{};
-};
-
 // The line that says why a run failed: sabench's own error line if there is one, else the last.
 std::string failure_line(const std::string& log) {
   std::string last, err;
@@ -92,6 +71,18 @@ std::string host_name() {
 }  // namespace
 
 int sweep_signal_received() { return g_signal; }
+
+SignalScope::SignalScope() {
+  g_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &sa, &old_[k]);
+}
+
+SignalScope::~SignalScope() {
+  for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &old_[k], nullptr);
+}
 
 std::string sweep_resume_command(const SweepFile& s, const SweepOptions& o) {
   std::vector<std::string> argv{"sabench", "sweep", s.path};
@@ -339,8 +330,7 @@ SweepOutcome sweep_run(const SweepFile& s, const SweepOptions& o) {
   sweep_dir_open(o.out, s, runs, o.fresh, dir_lock);
 
   SweepPool w(s, o, pending_runs(runs, o, out));
-  SignalScope signals;
-  g_signal = 0;
+  const SignalScope signals;
   pool_run(w, worker_count(s, o, w.pending.size()));
 
   out.ran = w.done - w.failed;

@@ -3,6 +3,7 @@
 // child process (harness/run_process.hpp) writing its own directory atomically; then runs.csv and
 // summary.json. SIGINT/SIGTERM/SIGHUP: the children are stopped, the runs in progress discarded (their
 // partial directories removed), the finished ones kept, and the caller is told how to resume.
+#include <csignal>
 #include <string>
 
 #include "harness/shard.hpp"
@@ -48,7 +49,22 @@ void sweep_check(const SweepFile& s, const SweepOptions& o);
 // The command that continues an interrupted sweep.
 std::string sweep_resume_command(const SweepFile& s, const SweepOptions& o);
 
-// True once SIGINT, SIGTERM or SIGHUP arrived during a sweep (the reproduce command stops then).
+// True once SIGINT, SIGTERM or SIGHUP arrived during a sweep or merge (the reproduce command stops then).
 int sweep_signal_received();
+
+// For its lifetime, SIGINT, SIGTERM and SIGHUP only set sweep_signal_received (cleared at the
+// start) instead of ending the process: the sweep or merge stops where its directory is whole, and
+// says how to go on. The previous actions are restored after.
+class SignalScope {
+ public:
+  SignalScope();
+  ~SignalScope();
+  SignalScope(const SignalScope&) = delete;
+  SignalScope& operator=(const SignalScope&) = delete;
+
+ private:
+  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+  struct sigaction old_[3]{};
+};
 
 }  // namespace sa
