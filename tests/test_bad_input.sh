@@ -227,7 +227,7 @@ json "$tmp/time_limit/metrics.json" "m['completed'] and m['solver']['failures'] 
 grep -q ',time_limit,clamped,' "$tmp/time_limit/cycles.csv" || fail "cycles.csv does not flag time_limit cycles"
 # The operator's target inside the sprayed points: with a 30 cm avoidance radius every aim point is
 # forbidden a few cycles after it was sprayed, the constraint set becomes infeasible.
-"${spray[@]}" --mode constraint --set task.avoid_radius=0.3 --set operator.points=40 --out "$tmp/infeasible" >/dev/null 2>&1 ||
+"$sabench" spray --set operator.rows=1 --set run.approach_cycles=5 --set render.enabled=false --mode constraint --set task.avoid_radius=0.3 --set operator.points=40 --out "$tmp/infeasible" >/dev/null 2>&1 ||
   fail "infeasible constraint run failed"
 json "$tmp/infeasible/metrics.json" "m['completed'] and m['cycles'] == 40 and m['solver']['failures'] > 10"
 grep -q ',infeasible,clamped,' "$tmp/infeasible/cycles.csv" || fail "cycles.csv does not flag infeasible cycles"
