@@ -104,7 +104,7 @@ std::unique_ptr<GraspSetup> grasp_setup(Settings& s, bool probe) {
   g->p.task.policy.grasp_offset = g->p.op.grasp_offset;
   g->p.task.policy.approach_height = g->p.op.approach_height;
   if (g->p.source.source == "replay")  // once, with every key resolved: what differs from the recording
-    for (const std::string& d : replay_config_differences(s, g->p.source.log))
+    for (const std::string& d : replay_config_differences(s, g->p.source.log, g->m.get()))
       std::fprintf(stderr, "sabench grasp: warning: replay of %s: %s\n", g->p.source.log.c_str(), d.c_str());
   const ClearanceModel geometry(g->scene, g->arm, g->p.env.clearance);
   g->cover_protrusion = geometry.protrusion();
@@ -428,7 +428,13 @@ class GraspTrialRun final : public ExperimentTrial {
 
 class GraspRun final : public ExperimentJob {
  public:
-  GraspRun(Settings& s, std::uint64_t seed, bool check_only) : s_(s), seed_(seed), g_(grasp_setup(s, !check_only)) {}
+  GraspRun(Settings& s, std::uint64_t seed, bool check_only) : s_(s), seed_(seed), g_(grasp_setup(s, !check_only)) {
+    // Trial n has seed + n - 1: past 2^64 - 1 it would wrap to 0, another run's first trial.
+    if (const auto more = static_cast<std::uint64_t>(g_->p.common.trials - 1); seed > UINT64_MAX - more)
+      throw InputError("seed " + std::to_string(seed) + " with " + std::to_string(more + 1) +
+                       " trials: trial n has seed + n - 1, past 2^64 - 1; expected a seed of at most " +
+                       std::to_string(UINT64_MAX - more));
+  }
 
   const mjModel* model() const override { return g_->m.get(); }
   const CommonParams& common() const override { return g_->p.common; }
@@ -454,9 +460,9 @@ class GraspRun final : public ExperimentJob {
                 side_by_side(start_, renderer->render(trial.env.forward(), p.common.render.camera)));
     if (p.cycles_csv == "all" || (p.cycles_csv == "first" && i == 0))
       write_text(out.file("trial_" + std::to_string(i + 1) + ".csv"), trial.rec.csv());
-    write_text(
-        out.file("commands_" + std::to_string(i + 1) + ".csv"),
-        command_log_format(trial.op.commands(), command_log_header(s_, i + 1, seed_ + static_cast<std::uint64_t>(i))));
+    write_text(out.file("commands_" + std::to_string(i + 1) + ".csv"),
+               command_log_format(trial.op.commands(),
+                                  command_log_header(s_, i + 1, seed_ + static_cast<std::uint64_t>(i), g_->m.get())));
     per_trial_.push_back(result_json(r));
     const GraspTally& c = r.tally;
     completed_ += r.completed ? 1 : 0;

@@ -8,6 +8,7 @@
 #include "harness/atomic_file.hpp"
 #include "harness/sweep_dir.hpp"
 #include "harness/sweep_results.hpp"
+#include "harness/sweep_run.hpp"
 #include "util/error.hpp"
 #include "util/output_dir.hpp"
 #include "util/progress.hpp"
@@ -19,8 +20,9 @@ namespace fs = std::filesystem;
 namespace {
 
 void copy_dir_atomic(const fs::path& from, const fs::path& to) {
+  // Named as OutputDir names its partial sibling: a sweep into out removes it if this merge died.
   const fs::path tmp =
-      to.parent_path() / (std::string(".") + to.filename().string() + ".merge-" + std::to_string(getpid()));
+      to.parent_path() / (std::string(".") + to.filename().string() + ".partial-" + std::to_string(getpid()));
   std::error_code ec;
   fs::remove_all(tmp, ec);
   fs::copy(from, tmp, fs::copy_options::recursive, ec);
@@ -95,10 +97,30 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
                           (it->second.second.value("status", "") == "failed" && rec.value("status", "") != "failed");
       if (better) chosen[i] = {d, rec};
     }
+  // One sabench for every run kept, the inputs' and those already in --out (merged before).
+  std::pair<std::string, std::string> by;  // the first kept record's file, its sabench
+  const auto same_sabench = [&](const std::string& dir, const nlohmann::json& rec) {
+    if (rec.value("status", "") == "failed") return;
+    const std::string file = dir + "/runs/" + rec["id"].get<std::string>() + ".json", who = run_recorded_by(rec);
+    if (by.first.empty()) by = {file, who};
+    else if (who != by.second)
+      throw InputError(
+          "merge: '" + file + "' was recorded by " + who + ", '" + by.first + "' by " + by.second +
+          ": the runs of one sweep come from one sabench (its results are those of the build that ran "
+          "it); merge the runs of one sabench, into a new --out (sabench sweep FILE --shard I/N --fresh runs a "
+          "shard again)");
+  };
+  if (const auto existing = output_dir_exists(out, /*follow_link=*/true) ? sweep_dir_info(out) : std::nullopt;
+      existing && existing->value("hash", "") == first.value("hash", ""))
+    for (const auto& rec : run_records(out)) same_sabench(out, rec);
+  for (const auto& [i, src] : chosen) same_sabench(src.first, src.second);
   const bool created = fs::symlink_status(out, ec).type() == fs::file_type::not_found;
   const DirLock lock = sweep_dir_open_merge(out, first);
+  const SignalScope signals;  // a signal stops the merge between two runs
   try {
-    return merge_into(out, first, chosen, quiet);
+    MergeOutcome m = merge_into(out, first, chosen, quiet);
+    if (m.signal && created) fs::remove_all(out, ec);  // nothing half-merged is left of a new directory
+    return m;
   } catch (...) {
     if (created) fs::remove_all(out, ec);  // a merge that failed part-way leaves no new directory behind
     throw;
@@ -116,6 +138,7 @@ MergeOutcome merge_into(const std::string& out, const nlohmann::json& first,
   Progress bar(static_cast<double>(chosen.size()), "merge " + first.value("sweep", std::string()), "runs", quiet);
   double done = 0;
   for (const auto& [i, src] : chosen) {
+    if ((m.signal = sweep_signal_received())) break;
     bar.update(done++);
     const auto& [d, rec] = src;
     const std::string id = rec["id"].get<std::string>();
@@ -130,6 +153,11 @@ MergeOutcome merge_into(const std::string& out, const nlohmann::json& first,
   }
   bar.update(done);
   bar.finish();
+  if (!m.signal) m.signal = sweep_signal_received();  // during the last run's copy
+  if (m.signal) {
+    sweep_results_write(out);  // an existing directory stays a whole sweep directory (a new one goes)
+    return m;
+  }
   const size_t width = std::max<size_t>(4, std::to_string(m.total ? m.total - 1 : 0).size());
   for (int i = 0; i < m.total; ++i) {
     auto it = chosen.find(i);
