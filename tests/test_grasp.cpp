@@ -1,5 +1,6 @@
 // The grasping experiment: physical pick-and-place in both modes, a held object at full speed,
 // exact replay of a recorded command log, and the command log's input validation.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -32,12 +33,17 @@ std::string write_tmp(const std::string& name, const std::string& text) {
 
 Settings short_settings(const std::string& mode, int objects, double time_limit,
                         const std::vector<std::string>& more = {}) {
+  std::vector<std::string> sets = {"mode=\"" + mode + "\"", "task.objects=" + std::to_string(objects),
+                                   "run.time_limit=" + std::to_string(time_limit), "render.enabled=false"};
+  // A key of more replaces its default here: Config refuses one key set twice with two values.
+  for (const auto& m : more) {
+    const std::string key = m.substr(0, m.find('=') + 1);
+    sets.erase(std::remove_if(sets.begin(), sets.end(), [&](const std::string& d) { return d.rfind(key, 0) == 0; }),
+               sets.end());
+    sets.push_back(m);
+  }
   Config c;
-  c.set("mode=\"" + mode + "\"");
-  c.set("task.objects=" + std::to_string(objects));
-  c.set("run.time_limit=" + std::to_string(time_limit));
-  c.set("render.enabled=false");
-  for (const auto& m : more) c.set(m);
+  for (const auto& set : sets) c.set(set);
   return experiment_settings("grasp", c);
 }
 
