@@ -56,7 +56,8 @@ void run_merge(const MergeArgs& a) {
                               : "complete them by running the sweep file they came from (sweep.json names '" +
                                     m.sweep_file + "', which is not found) with --out " + a.out;
   std::cerr << "sabench: " << (a.allow_incomplete ? "warning" : "error") << ": " << m.missing.size()
-            << " runs are finished in no input (" << ids << "); " << how << "\n";
+            << (m.missing.size() == 1 ? " run is" : " runs are") << " finished in no input (" << ids << "); " << how
+            << "\n";
   std::cout.flush();
   if (!a.allow_incomplete) std::exit(kExitRuntime);
 }
