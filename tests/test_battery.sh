@@ -807,8 +807,9 @@ if [ -d "$pymod/sabench" ]; then
   g17='GraspEnv("operator", {"task.objects": 1, "run.time_limit": 2})'
   printf 'import sys, sabench\ne = sabench.%s\ne.reset(seed=1)\ne.close()\ntry:\n    e.step([0, 0, 0, 0])\nexcept sabench.InputError as x:\n    sys.exit(f"InputError: {x}")\n' \
     "$g17" >"$tmp/closed17.py"
+  # shellcheck disable=SC2086
   holds 1 "$w" "" "InputError: step: no episode (none was started, or close ended it): call reset first" -- \
-    env PYTHONPATH="$pymod" timeout 60 /usr/bin/python3 "$tmp/closed17.py"
+    env PYTHONPATH="$pymod" ${SABENCH_TEST_PYTHON_ENV:-} timeout 60 /usr/bin/python3 "$tmp/closed17.py"
   holds 1 "$w" "" "InputError: step: action 'abcd' is not 4 numbers" -- py "$g17.step('abcd')"
   holds 1 "$w" "" "InputError: seat None: expected its name (a str)" -- py "GraspEnv(None, {})"
   holds 1 "$w" "" "InputError: out 3: expected a path (str, bytes or pathlib.Path)" -- py "run('spray', $c16, out=3)"
