@@ -68,7 +68,10 @@ Vec3 ga_history(History& e, int n, GaLayout layout) {
   }
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-0.3, 0.3);
-  for (int i = 0; i < n; ++i) e.add(Vec3(0.8, u(rng), 0.6 + u(rng)));
+  for (int i = 0; i < n; ++i) {
+    const double z = u(rng), y = u(rng);  // named draws, in gcc's order (tests/test_draw_order.sh)
+    e.add(Vec3(0.8, y, 0.6 + z));
+  }
   return Vec3(0.8, 0.0, 0.6);
 }
 

@@ -38,6 +38,8 @@ add_subdirectory(experiment_plugin)
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:sabench>)
 # A command log carries its config; a replay runs under it and warns naming a key set otherwise.
 add_test(NAME replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_replay.sh $<TARGET_FILE:sabench>)
+# Random draws are never two arguments of one call (their order would differ between compilers).
+add_test(NAME draw_order COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_draw_order.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(replay PROPERTIES TIMEOUT 300)
 # Bad input (config, --set, scenes, operator logs, output dirs) and run-time faults (solver
 # failures, simulation instability): exit codes, messages, nothing written or lost (docs/reliability.md "Exit codes and error messages").
