@@ -1,7 +1,6 @@
 // sabench merge: join shard outputs of one sweep into one directory (runs, runs.csv, summary.json).
 // Exit status 1 when runs are missing (the merged directory is still written and can be completed
 // with `sabench sweep FILE --out OUT`), unless --allow-incomplete.
-#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -10,6 +9,7 @@
 #include "harness/merge.hpp"
 #include "util/data_dir.hpp"
 #include "util/error.hpp"
+#include "util/output_dir.hpp"
 
 namespace sa {
 
@@ -24,11 +24,8 @@ struct MergeArgs {
 void run_merge(const MergeArgs& a) {
   const MergeOutcome m = sweep_merge(a.inputs, a.out, a.quiet);
   if (m.signal) {
-    std::cerr << "sabench: interrupted by "
-              << (m.signal == SIGINT    ? "SIGINT"
-                  : m.signal == SIGTERM ? "SIGTERM"
-                                        : "SIGHUP")
-              << ": the merge stopped between two runs; --out '" << a.out << "' "
+    std::cerr << "sabench: interrupted by " << signal_name(m.signal) << ": the merge stopped between two runs; --out '"
+              << a.out << "' "
               << (std::filesystem::exists(a.out) ? "holds the runs merged so far (merge again to complete it)"
                                                  : "was new and is removed")
               << "\n";

@@ -2,7 +2,6 @@
 // resumable, optionally one shard of it. Exit status: 0 all runs finished, 1 some runs failed,
 // 2 bad sweep file or command line (or a run rejected its configuration), 128+signal when
 // interrupted by SIGINT/SIGTERM/SIGHUP (finished runs are kept; the same command resumes).
-#include <csignal>
 #include <cstdlib>
 #include <iostream>
 
@@ -13,6 +12,7 @@
 #include "harness/sweep_file.hpp"
 #include "harness/sweep_run.hpp"
 #include "util/error.hpp"
+#include "util/output_dir.hpp"
 
 namespace sa {
 
@@ -43,12 +43,8 @@ int sweep_report(const SweepFile& s, const SweepOptions& o, const SweepOutcome& 
     return kExitUsage;
   }
   if (r.signal) {
-    std::cerr << "sabench: interrupted by "
-              << (r.signal == SIGINT    ? "SIGINT"
-                  : r.signal == SIGTERM ? "SIGTERM"
-                                        : "SIGHUP")
-              << ": " << r.skipped + r.ran + r.failed << " of " << r.in_shard << " runs are done and kept; "
-              << r.discarded << " run" << (r.discarded == 1 ? "" : "s")
+    std::cerr << "sabench: interrupted by " << signal_name(r.signal) << ": " << r.skipped + r.ran + r.failed << " of "
+              << r.in_shard << " runs are done and kept; " << r.discarded << " run" << (r.discarded == 1 ? "" : "s")
               << " in progress discarded. Resume with: " << sweep_resume_command(s, o) << "\n";
     return 128 + r.signal;
   }

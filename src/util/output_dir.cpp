@@ -71,8 +71,6 @@ int signal_slot(int sig) {
   return 0;
 }
 
-const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP"; }
-
 void write_err(const char* s) {
   const std::size_t n = std::strlen(s);
   if (write(STDERR_FILENO, s, n) < 0) return;
@@ -199,6 +197,8 @@ bool process_running(int pid) {
 }
 
 }  // namespace
+
+const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP"; }
 
 void output_dir_remove_stale(const std::string& parent, const std::string& name) {
   std::error_code ec;

@@ -78,6 +78,9 @@ inline constexpr std::size_t kPathMax = 3840, kNameMax = 255, kOutputNameMax = 2
 // the messages, logs and listings that name it).
 void output_path_check(const std::string& path, const std::string& what, bool sibling = true);
 
+// "SIGINT", "SIGTERM" or "SIGHUP" (the signals sabench handles); async-signal-safe.
+const char* signal_name(int sig);
+
 // The real absolute path: symbolic links of the existing part resolved, ".", ".." and trailing
 // "/" removed.
 std::string path_real(const std::string& path);
