@@ -6,6 +6,7 @@
 
 #include "bind.hpp"
 #include "episode/experiment.hpp"
+#include "harness/sweep_results.hpp"
 #include "util/build_info.hpp"
 #include "util/error.hpp"
 #include "util/output_dir.hpp"
@@ -72,6 +73,9 @@ PYBIND11_MODULE(_sabench, m) {
   });
   m.def("schema", [](const std::string& name) { return sa::schema_json(py::schema_make(name)).dump(); });
   m.def("version", [] { return sa::build_info().version; });
+  // summary.json of a sweep directory that keeps only runs.csv (the committed reference), as JSON text.
+  m.def(
+      "sweep_summary", [](const std::string& dir) { return sa::sweep_summary(dir).dump(); }, py::pyb::arg("dir"));
   py::bind_arbiter(m);
   py::bind_grasp_env(m);
   py::bind_spray_env(m);

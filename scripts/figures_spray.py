@@ -49,7 +49,7 @@ _config_cache = {}
 
 
 # --- What the figures need beyond runs.csv, kept in the sweep's figure_data.json so that the
-# committed reference (summaries only, no runs/) rebuilds every figure: the config keys the figures
+# committed reference (tables only, no runs/) rebuilds every figure: the config keys the figures
 # read, and for the timing figures the per-point medians of timing.csv.
 FIGURE_DATA = "figure_data.json"
 FIGURE_KEYS = ("modulation.beta", "blending.arbitration", "solver.backend", "task.avoid_screening", "modulation.eval",

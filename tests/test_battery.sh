@@ -657,8 +657,8 @@ csv_edit "$tmp/G3" 'L[0] = "\ufeff" + L[0]'
 holds 0 "$R" "" -- "$sabench" compare "$tmp/G3" "$R"
 csv_edit "$tmp/G4" 'c = L[1].split(","); c[4] = ""; L[1] = ",".join(c)'
 differs "$tmp/G4" "(reference) vs ''"
-rm -rf "$tmp/G5" && cp -r "$tmp/F" "$tmp/G5" && echo 'not json' >"$tmp/G5/tiny/summary.json"
-differs "$tmp/G5" "- tiny: missing: the run's summary.json is not what a sweep writes (a JSON object)"
+rm -rf "$tmp/G5" && cp -r "$tmp/F" "$tmp/G5" && echo 'not json' >"$tmp/G5/tiny/summary_timing.json"
+differs "$tmp/G5" "- tiny: missing: the run's summary_timing.json is not what a sweep writes (a JSON object)"
 rm -rf "$tmp/G6" && cp -r "$tmp/F" "$tmp/G6" && echo '{"a": 1}' >"$tmp/G6/tiny/sweep.json"
 differs "$tmp/G6" "- tiny: missing: the run's sweep.json is not what a sweep writes"
 # merge: an input a sweep is writing (its lock held) is refused, and a sweep into an input is

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# scripts/make-figures rebuilds the figures from a sweep's summaries alone (issue 24): a small Fig. 7
+# scripts/make-figures rebuilds the figures from a sweep's tables alone (issue 24): a small Fig. 7
 # sweep, its figures and REPORT.md made from its runs' files (which writes figure_data.json); then
-# a reference-shaped copy holding only the summaries, figure_data.json and the REFERENCE marker is
+# a reference-shaped copy holding only the tables, figure_data.json and the REFERENCE marker is
 # rebuilt in place: fig7a-c.png are there and its Fig. 7 section is the run's, number for number, as
 # is the History sizes table of a run with more rows of timing than the reference keeps; the
 # report opens with its findings and contents. Usage: test_make_figures.sh path/to/sabench
@@ -43,21 +43,21 @@ TOML
 [ -s "$tmp/run/fig7/figure_data.json" ] || fail "make-figures wrote no figure_data.json"
 for sweep in fig7 history; do
   mkdir -p "$tmp/ref/$sweep"
-  for f in sweep.json runs.csv runs_timing.csv summary.json summary_timing.json figure_data.json; do
+  for f in sweep.json runs.csv runs_timing.csv summary_timing.json figure_data.json; do
     cp "$tmp/run/$sweep/$f" "$tmp/ref/$sweep/" || fail "no $f in the $sweep sweep"
   done
 done
 cp "$here/../results/REFERENCE" "$tmp/ref/"
 /usr/bin/python3 "$here/../scripts/make-figures" "$tmp/ref" >/dev/null || fail "make-figures on the summaries failed"
 for f in fig7a fig7b fig7c; do
-  [ -s "$tmp/ref/figures/$f.png" ] && echo "ok: $f.png from the summaries" || fail "no $f.png from the summaries"
+  [ -s "$tmp/ref/figures/$f.png" ] && echo "ok: $f.png from the tables" || fail "no $f.png from the tables"
 done
 section() { sed -n '/^## Fig. 7/,/^## [^F]/p' "$1"; }
 [ -n "$(section "$tmp/run/REPORT.md")" ] || fail "the run's REPORT.md has no Fig. 7 section"
 if diff <(section "$tmp/run/REPORT.md") <(section "$tmp/ref/REPORT.md") >"$tmp/diff"; then
-  echo "ok: the Fig. 7 section from the summaries is the run's"
+  echo "ok: the Fig. 7 section from the tables is the run's"
 else
-  fail "the Fig. 7 section from the summaries differs: $(head -5 "$tmp/diff")"
+  fail "the Fig. 7 section from the tables differs: $(head -5 "$tmp/diff")"
 fi
 kept=$(sed -n 's/^HISTORY_ROWS = \([0-9]*\).*/\1/p' "$here/../scripts/figures_spray.py")
 read -r full rows < <(/usr/bin/python3 -c '
@@ -70,9 +70,9 @@ print(full, len(json.load(open(sys.argv[1] + "/figure_data.json"))["runs"]["0000
 history() { sed -n '/^### History sizes/,/^$/p' "$1"; }
 [ -n "$(history "$tmp/run/REPORT.md")" ] || fail "the run's REPORT.md has no History sizes table"
 if diff <(history "$tmp/run/REPORT.md") <(history "$tmp/ref/REPORT.md") >"$tmp/diff"; then
-  echo "ok: the History sizes table from the summaries is the run's"
+  echo "ok: the History sizes table from the tables is the run's"
 else
-  fail "the History sizes table from the summaries differs: $(head -5 "$tmp/diff")"
+  fail "the History sizes table from the tables differs: $(head -5 "$tmp/diff")"
 fi
 grep -q '^## Findings' "$tmp/ref/REPORT.md" && grep -q '^\*\*\[Fig. 7: ' "$tmp/ref/REPORT.md" && grep -q '^## Contents' "$tmp/ref/REPORT.md" &&
   echo "ok: findings and contents" || fail "REPORT.md opens without findings or contents"

@@ -1,5 +1,6 @@
 // Sweep files, their expansion into runs, shards and the results table, without running anything
 // (the runs themselves go through the real binary: tests/test_sweep_cli.sh).
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -192,6 +193,43 @@ TEST(SweepResults, TimingColumns) {
     EXPECT_FALSE(is_timing_name(m)) << m;
 }
 
+// A sweep directory's summary.json rebuilt from runs.csv alone (what a reference keeps) equals the
+// one written from the run records: numbers at full precision, booleans, a text metric (the
+// method), a null (NaN in metrics.json), a failed run, a run that gives one parameter fewer, and a
+// setting with two seeds (a spread).
+TEST(SweepResults, SummaryFromRunsCsvEqualsTheOneFromTheRecords) {
+  const fs::path dir = fs::temp_directory_path() / "sabench_test_summary";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "runs");
+  std::ofstream(dir / "sweep.json")
+      << R"({"sweep": "s", "file": "s.toml", "experiment": "spray", "hash": "h", "runs": 4, "quick": false})";
+  const auto run = [&](int i, const std::string& params, int seed, const std::string& status,
+                       const std::string& metrics) {
+    char id[8];
+    std::snprintf(id, sizeof(id), "%04d", i);
+    std::ofstream(dir / "runs" / (std::string(id) + ".json"))
+        << R"({"index": )" << i << R"(, "id": ")" << id << R"(", "key": "k", "status": ")" << status
+        << R"(", "params": )" << params << R"(, "seed": )" << seed
+        << R"(, "wall_s": 1.5, "error": "", "host": "h", "context": {}})";
+    if (status == "failed") return;
+    fs::create_directories(dir / "runs" / id);
+    std::ofstream(dir / "runs" / id / "metrics.json") << metrics;
+  };
+  const std::string both = R"([["mode", "\"direct\"", "direct"], ["task.psi", "0.2", "0.2"]])";
+  run(0, both, 1, "ok", R"({"method": "direct", "a": 0.1234567890123456789, "ok": true, "n": 3, "x": null})");
+  run(1, both, 2, "ok", R"({"method": "direct", "a": 1e-300, "ok": false, "n": 4, "x": 2.5})");
+  run(2, R"([["mode", "\"modulation\"", "modulation"]])", 1, "stopped",
+      R"({"method": "modulation, fast", "a": -7.0, "ok": true, "n": 5, "nested": {"b": 0.3}})");
+  run(3, both, 3, "failed", "");
+  sweep_results_write(dir.string());
+  EXPECT_EQ(sweep_summary(dir.string()), nlohmann::json::parse(read_text((dir / "summary.json").string())));
+  EXPECT_EQ(sweep_summary(dir.string())["groups"].size(), 2u);
+
+  std::ofstream(dir / "runs.csv") << "run,mode,seed\n0000,direct,1\n";  // not what a sweep writes
+  EXPECT_THROW(sweep_summary(dir.string()), InputError);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace sa
 
@@ -205,7 +243,7 @@ void fake_root(const std::string& root, const std::string& coverage, const std::
                const std::string& solve) {
   cfs::create_directories(root + "/s");
   std::ofstream(root + "/s/sweep.json") << R"({"sweep": "s", "hash": "abc", "runs": 2, "file": "/abs/bench/s.toml"})";
-  std::ofstream(root + "/s/summary.json") << "{}\n";
+  std::ofstream(root + "/s/summary.json") << "{}\n";  // derived from runs.csv: no reference keeps it
   std::ofstream(root + "/s/summary_timing.json") << "{}\n";
   std::ofstream(root + "/s/runs.csv") << "run,status,mode,seed,coverage.coverage,cycles_digest,error\n"
                                       << "0000,ok,direct,1," << coverage << "," << digest << ",\n"
@@ -222,6 +260,7 @@ TEST(Compare, EqualWithinToleranceAndDifferingValuesDigestsAndTimingBands) {
   reference_write(base + "/ref_src", base + "/ref");
   EXPECT_TRUE(is_reference(base + "/ref"));
   EXPECT_EQ(read_text(base + "/ref/s/sweep.json").find("/abs/"), std::string::npos);  // no machine path
+  EXPECT_FALSE(cfs::exists(base + "/ref/s/summary.json"));
 
   fake_root(base + "/same", "0.961", "d1", "0.003");  // a timing 1.5x: within the band
   Comparison c = reference_compare(base + "/same", base + "/ref");
@@ -269,15 +308,15 @@ TEST(Compare, EqualWithinToleranceAndDifferingValuesDigestsAndTimingBands) {
   EXPECT_NE(c.markdown().find("missing: the reference's runs.csv has 0 rows (0 runs) of the sweep's 2"),
             std::string::npos)
       << c.markdown();
-  cfs::remove(base + "/same/s/summary.json");
+  cfs::remove(base + "/same/s/summary_timing.json");
   c = reference_compare(base + "/same", base + "/ref");
   EXPECT_FALSE(c.matches());
-  EXPECT_NE(c.markdown().find("missing: the run lacks summary.json"), std::string::npos) << c.markdown();
+  EXPECT_NE(c.markdown().find("missing: the run lacks summary_timing.json"), std::string::npos) << c.markdown();
 
   // compare --update: never from itself or an incomplete run; the old reference stays as it was.
   const std::string before = read_text(base + "/ref/s/runs.csv");
   EXPECT_THROW(reference_write(base + "/ref", base + "/ref"), InputError);
-  EXPECT_THROW(reference_write(base + "/same", base + "/ref"), InputError);  // lacks summary.json
+  EXPECT_THROW(reference_write(base + "/same", base + "/ref"), InputError);  // lacks summary_timing.json
   EXPECT_EQ(read_text(base + "/ref/s/runs.csv"), before);
   // What an old reference holds besides sweeps (results/microbench) is carried over.
   cfs::create_directories(base + "/ref/microbench");

@@ -68,7 +68,7 @@ cp -r "$tmp/a" "$tmp/fig/fig7"
 for f in figures/fig6.png figures/fig7a.png figures/fig7b.png REPORT.md; do [ -s "$tmp/fig/$f" ] || fail "make-figures wrote no $f"; done
 grep -q "claims hold in this run" "$tmp/fig/REPORT.md" || fail "REPORT.md has no verdict line"
 ok "make-figures writes fig6.png, fig7a.png, fig7b.png and REPORT.md from sweep outputs"
-# A committed reference (REFERENCE marker: summaries only) is rebuilt in place (its figures/ and
+# A committed reference (REFERENCE marker: tables only) is rebuilt in place (its figures/ and
 # REPORT.md, nothing else touched: test_make_figures.sh checks the numbers); another run's output
 # is never written into it, nor an OUT inside it (refused, the reference untouched).
 mkdir -p "$tmp/committed/fig6" && cp "$tmp/a/runs.csv" "$tmp/committed/fig6/" && echo 'The committed reference of `scripts/run` (a test)' >"$tmp/committed/REFERENCE"

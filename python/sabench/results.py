@@ -10,7 +10,9 @@ class Sweep:
 
     runs            runs.csv: one row a run (its parameters and metrics), DataFrame or dict of arrays
     runs_timing     runs_timing.csv (the clocks), or None
-    summary         summary.json as a dict (groups: per parameter set, each metric's mean, std, ...)
+    summary         summary.json as a dict (groups: per parameter set, each metric's mean, std, ...);
+                    where the directory has none (the committed reference keeps runs.csv only),
+                    rebuilt from runs.csv by the C++ code that writes summary.json
     groups          the summary's groups flattened: one row a group, its parameters and
                     METRIC.mean / METRIC.std / ... columns (DataFrame or dict of arrays)
     summary_timing  summary_timing.json, or None
@@ -22,7 +24,7 @@ class Sweep:
         self.path = path
         self.runs = _csv(path / "runs.csv")
         self.runs_timing = _csv(path / "runs_timing.csv")
-        self.summary = _json(path / "summary.json")
+        self.summary = _json(path / "summary.json") or _summary(path)
         self.summary_timing = _json(path / "summary_timing.json")
         self.sweep = _json(path / "sweep.json")
         self.groups = _groups(self.summary) if self.summary else None
@@ -38,6 +40,13 @@ def _csv(p):
 
 def _json(p):
     return json.loads(p.read_text()) if p.is_file() else None
+
+
+def _summary(path):
+    if not (path / "runs.csv").is_file() or not (path / "sweep.json").is_file():
+        return None
+    from . import _sabench
+    return json.loads(_sabench.sweep_summary(str(path)))
 
 
 def _groups(summary):

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "harness/atomic_file.hpp"
+#include "harness/csv_table.hpp"
 #include "util/error.hpp"
 #include "util/output_dir.hpp"
 
@@ -20,11 +21,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kSweepFiles[] = {"sweep.json", "runs.csv", "runs_timing.csv", "summary.json",
-                                       "summary_timing.json"};
+// What compare reads of a sweep, and a reference keeps. summary.json is left out: it is derived
+// from runs.csv (sweep_summary rebuilds it there: sabench.load), and was half the reference.
+constexpr const char* kSweepFiles[] = {"sweep.json", "runs.csv", "runs_timing.csv", "summary_timing.json"};
 
-// A CSV table as runs.csv writes it (cells quoted when they hold , " or a newline), keyed by its
-// first column.
+// A CSV table keyed by its first column (the run id).
 struct Table {
   std::vector<std::string> header;
   std::map<std::string, std::vector<std::string>> rows;
@@ -33,40 +34,12 @@ struct Table {
 };
 
 Table table_load(const std::string& path) {
+  CsvTable c = csv_table_read(path);
   Table t;
-  std::string text = read_text(path);
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a UTF-8 byte-order mark (a spreadsheet's save)
-  std::vector<std::string> row;
-  std::string cell;
-  bool quoted = false, first = true;
-  const auto end_row = [&] {
-    row.push_back(cell);
-    cell.clear();
-    if (first) t.header = row;
-    else if (!row.empty() && !(row.size() == 1 && row[0].empty())) t.rows[row[0]] = row, ++t.lines;
-    first = false;
-    row.clear();
-  };
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') cell += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cell += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      row.push_back(cell);
-      cell.clear();
-    } else if (c == '\n') {
-      end_row();
-    } else if (c == '\r') {  // CRLF, as a spreadsheet may save it
-    } else {
-      cell += c;
-    }
-  }
-  if (!cell.empty() || !row.empty()) end_row();
-  t.open_quote = quoted;
+  t.header = std::move(c.header);
+  t.lines = static_cast<int>(c.rows.size());
+  t.open_quote = c.open_quote;
+  for (auto& row : c.rows) t.rows[row[0]] = std::move(row);
   return t;
 }
 
@@ -84,10 +57,9 @@ std::vector<std::string> sweep_incomplete(const std::string& dir, const std::str
   const auto runs = j["runs"].get<std::size_t>();
   for (const char* f : kSweepFiles)
     if (!fs::is_regular_file(dir + "/" + f)) out.push_back(who + " lacks " + f);
-  for (const char* f : {"summary.json", "summary_timing.json"})
-    if (fs::is_regular_file(dir + "/" + f) &&
-        !nlohmann::json::parse(read_text(dir + "/" + f), nullptr, false).is_object())
-      out.push_back(who + "'s " + f + " is not what a sweep writes (a JSON object)");
+  if (const std::string f = dir + "/summary_timing.json";
+      fs::is_regular_file(f) && !nlohmann::json::parse(read_text(f), nullptr, false).is_object())
+    out.push_back(who + "'s summary_timing.json is not what a sweep writes (a JSON object)");
   for (const char* f : {"runs.csv", "runs_timing.csv"}) {
     const std::string path = dir + "/" + f;
     if (!fs::is_regular_file(path)) continue;
@@ -395,8 +367,9 @@ void reference_write(const std::string& fresh, const std::string& ref) {
     if (fs::is_directory(fresh + "/" + d)) copy_tree(fs::path(fresh) / d, out.file(d));
   write_text(out.file(kReferenceMarker),
              std::string(kReferenceMarkerText) +
-                 " (sabench compare --update): per sweep its runs.csv (what the runs computed) and runs_timing.csv "
-                 "(what the clocks measured), summaries, the figures and REPORT.md. `scripts/run` compares a fresh "
+                 " (sabench compare --update): per sweep its runs.csv (what the runs computed), runs_timing.csv "
+                 "and summary_timing.json (what the clocks measured), the figures and REPORT.md. A sweep's "
+                 "summary.json is not kept: sabench.load rebuilds it from runs.csv. `scripts/run` compares a fresh "
                  "run with it; nothing runs into it.\n");
   out.commit();
 }

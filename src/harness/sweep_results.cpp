@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "harness/atomic_file.hpp"
+#include "harness/csv_table.hpp"
 #include "util/clock.hpp"
 #include "harness/sweep_dir.hpp"
+#include "util/error.hpp"
 #include "util/stats.hpp"
 
 namespace sa {
@@ -231,13 +234,10 @@ std::string json_dump_lines(const nlohmann::json& j) {
 }
 }  // namespace
 
-void sweep_results_write(const std::string& dir) {
-  const auto info = sweep_dir_info(dir);
-  const std::vector<nlohmann::json> records = run_records(dir);
-  const RunsTable t = runs_table(dir, records);
-  write_text_atomic(dir + "/runs.csv", runs_csv(t));
-  write_text_atomic(dir + "/runs_timing.csv", runs_timing_csv(t));
+namespace {
 
+// The sweep's identity and run counts, shared by summary.json and summary_timing.json.
+nlohmann::json summary_identity(const std::optional<nlohmann::json>& info, const RunsTable& t) {
   int finished = 0, failed = 0, stopped = 0;
   for (const auto& row : t.rows) {
     const std::string st = row.rec->value("status", "");
@@ -245,23 +245,72 @@ void sweep_results_write(const std::string& dir) {
     failed += st == "failed";
     stopped += st == "stopped";
   }
-  const nlohmann::json identity = {{"sweep", info ? info->value("sweep", "") : ""},
-                                   {"quick", info ? info->value("quick", false) : false},
-                                   {"hash", info ? info->value("hash", "") : ""},
-                                   {"experiment", info ? info->value("experiment", "") : ""},
-                                   {"runs",
-                                    {{"total", info ? info->value("runs", 0) : 0},
-                                     {"finished", finished},
-                                     {"stopped", stopped},
-                                     {"failed", failed}}}};
-  const Groups groups = run_groups(t);
-  nlohmann::json summary = identity;
-  summary["groups"] = group_stats(groups, t.value_cols);
-  write_text_atomic(dir + "/summary.json", json_dump_lines(summary) + "\n");
-  nlohmann::json timing = identity;
+  return {{"sweep", info ? info->value("sweep", "") : ""},
+          {"quick", info ? info->value("quick", false) : false},
+          {"hash", info ? info->value("hash", "") : ""},
+          {"experiment", info ? info->value("experiment", "") : ""},
+          {"runs",
+           {{"total", info ? info->value("runs", 0) : 0},
+            {"finished", finished},
+            {"stopped", stopped},
+            {"failed", failed}}}};
+}
+
+nlohmann::json summary_make(const std::optional<nlohmann::json>& info, const RunsTable& t) {
+  nlohmann::json summary = summary_identity(info, t);
+  summary["groups"] = group_stats(run_groups(t), t.value_cols);
+  return summary;
+}
+
+// A runs.csv cell as metrics.json had it: a number or boolean as JSON reads it, else the text.
+nlohmann::json csv_value(const std::string& s) {
+  auto v = nlohmann::json::parse(s, nullptr, false);
+  return v.is_number() || v.is_boolean() ? v : nlohmann::json(s);
+}
+
+}  // namespace
+
+void sweep_results_write(const std::string& dir) {
+  const auto info = sweep_dir_info(dir);
+  const std::vector<nlohmann::json> records = run_records(dir);
+  const RunsTable t = runs_table(dir, records);
+  write_text_atomic(dir + "/runs.csv", runs_csv(t));
+  write_text_atomic(dir + "/runs_timing.csv", runs_timing_csv(t));
+  write_text_atomic(dir + "/summary.json", json_dump_lines(summary_make(info, t)) + "\n");
+  nlohmann::json timing = summary_identity(info, t);
   timing["contexts"] = machine_contexts(t);
-  timing["groups"] = group_stats(groups, t.timing_cols);
+  timing["groups"] = group_stats(run_groups(t), t.timing_cols);
   write_text_atomic(dir + "/summary_timing.json", json_dump_lines(timing) + "\n");
+}
+
+nlohmann::json sweep_summary(const std::string& dir) {
+  const std::string path = dir + "/runs.csv";
+  const CsvTable csv = csv_table_read(path);
+  // run, status, the varied parameters, seed, the metrics, error (runs_csv).
+  const auto& h = csv.header;
+  const auto seed = std::find(h.begin(), h.end(), "seed");
+  if (h.size() < 4 || h[0] != "run" || h[1] != "status" || seed == h.end() || h.back() != "error" || csv.open_quote)
+    throw InputError("'" + path + "' is not what a sweep writes (run,status,...,seed,...,error rows)");
+  const auto i_seed = static_cast<std::size_t>(seed - h.begin());
+  std::vector<nlohmann::json> records;
+  records.reserve(csv.rows.size());  // Row keeps a pointer to its record
+  RunsTable t;
+  t.param_cols.assign(h.begin() + 2, seed);
+  t.value_cols.assign(seed + 1, h.end() - 1);
+  for (const auto& cells : csv.rows) {
+    if (cells.size() != h.size())
+      throw InputError("'" + path + "' row " + cells[0] + " has " + std::to_string(cells.size()) + " of " +
+                       std::to_string(h.size()) + " cells");
+    nlohmann::json params = nlohmann::json::array();
+    for (std::size_t i = 2; i < i_seed; ++i)  // a run's own parameters: the cells it gives
+      if (!cells[i].empty()) params.push_back({h[i], nullptr, cells[i]});
+    records.push_back({{"id", cells[0]}, {"status", cells[1]}, {"params", params}, {"seed", csv_value(cells[i_seed])}});
+    Row row{&records.back(), {}};
+    for (std::size_t i = i_seed + 1; i + 1 < h.size(); ++i)
+      if (!cells[i].empty()) row.metrics[h[i]] = csv_value(cells[i]);
+    t.rows.push_back(std::move(row));
+  }
+  return summary_make(sweep_dir_info(dir), t);
 }
 
 }  // namespace sa

@@ -12,8 +12,16 @@
 // context (harness/machine_context.hpp) and the sweep's identity.
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace sa {
 
 void sweep_results_write(const std::string& dir);
+
+// summary.json's content rebuilt from dir's sweep.json and runs.csv alone, for a reference that
+// keeps no run records (results/): equal to what sweep_results_write wrote, because runs.csv holds
+// every scalar metric as metrics.json has it (numbers in JSON's round-trip form). InputError naming
+// the file when runs.csv is not what a sweep writes.
+nlohmann::json sweep_summary(const std::string& dir);
 
 }  // namespace sa
