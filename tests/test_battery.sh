@@ -429,9 +429,30 @@ holds 2 "$w" "" "command log '$w/fifo' is a FIFO" -- timeout 20 "$sabench" grasp
 holds 2 "$w" "" "scene '$w/d' is a directory: expected an MJCF .xml file" -- "${spray[@]}" --check --set "scene=$w/d"
 holds 2 "$w" "" "--trials: value '1e3': expected an integer from 1 to 100000" -- "${spray[@]}" --check --trials 1e3
 holds 2 "$w" "" "--jobs: value '2.5': expected an integer from 1 to 4096" -- "$sabench" sweep "$tiny" --jobs 2.5 --out "$w/x"
-# A merge that fails part-way (a symbolic link loop in an input run) leaves no new directory.
+# A merge that fails part-way (a FIFO in the second input run) leaves no new directory. A symbolic
+# link in a run is copied as a link, never followed (a loop made merge fail).
+cp -r "$tmp/sw" "$tmp/sw_fifo11" && mkfifo "$tmp/sw_fifo11/runs/0001/fifo"
+holds 1 "$w" "" "cannot copy '$tmp/sw_fifo11/runs/0001' to '$w/m_fifo/runs/0001': '$tmp/sw_fifo11/runs/0001/fifo' is a FIFO" \
+  -- "$sabench" merge "$tmp/sw_fifo11" --out "$w/m_fifo"
 cp -r "$tmp/sw" "$tmp/sw_loop" && ln -s .. "$tmp/sw_loop/runs/0000/loop"
-holds 1 "$w" "" "cannot copy '$tmp/sw_loop/runs/0000'" -- "$sabench" merge "$tmp/sw_loop" --out "$w/m_loop"
+holds 0 "$w" m_loop -- "$sabench" merge "$tmp/sw_loop" --out "$w/m_loop"
+[ "$(readlink "$w/m_loop/runs/0000/loop")" = .. ] && echo "ok: a link in a merged run is copied as the link" ||
+  fail "merge: the link is not copied as a link: $(ls -l "$w/m_loop/runs/0000")"
+rm -rf "$w/m_loop"
+# A disk that fills (a 60 kB tmpfs, where mount is allowed): the system's reason, and nothing left
+# there (merge's copy said "Input/output error": libstdc++ reports sendfile's short count as EIO).
+if mkdir -p "$tmp/full" && mount -t tmpfs -o size=60k tmpfs "$tmp/full" 2>/dev/null; then
+  holds 1 "$tmp/full" "" "cannot copy '$tmp/sw/runs/" "No space left on device" -- "$sabench" merge "$tmp/sw" --out "$tmp/full/m"
+  mount -o remount,size=20k "$tmp/full"
+  holds 1 "$tmp/full" "" "No space left on device" -- "${spray[@]}" --out "$tmp/full/o"
+  # compare --update onto a reference on a full disk: the new copy cannot be made beside it.
+  mount -o remount,size=1m "$tmp/full" && cp -r "$R" "$tmp/full/R" && { head -c 2m /dev/zero >"$tmp/full/fill"; } 2>/dev/null
+  holds 1 "$tmp/full" "" "No space left on device; the reference '$tmp/full/R' is as it was" -- \
+    "$sabench" compare "$tmp/F" "$tmp/full/R" --update
+  umount "$tmp/full"
+else
+  echo "skip: no tmpfs can be mounted here (a disk that fills)"
+fi
 
 echo "--- 12. fourth round (issue 19): another result never changed, true hints, bounded keys, read as typed"
 # A path inside an earlier result that is not --out: refused before anything runs (it would be lost or

@@ -295,12 +295,6 @@ bool from_run(const std::string& name) {
          name == kReferenceMarker;
 }
 
-void copy_tree(const fs::path& from, const fs::path& to) {
-  std::error_code ec;
-  fs::copy(from, to, fs::copy_options::recursive, ec);
-  if (ec) throw RuntimeError("compare --update: cannot copy '" + from.string() + "': " + ec.message());
-}
-
 }  // namespace
 
 void reference_write(const std::string& fresh, const std::string& ref) {
@@ -336,41 +330,48 @@ void reference_write(const std::string& fresh, const std::string& ref) {
     if (ec) throw InputError("compare --update: cannot read '" + dir.string() + "': " + ec.message());
   }
   // The new reference is built beside the old one and replaces it whole (OutputDir commit).
+  const bool existed = fs::exists(ref);
   OutputDir out(ref, OutputKind::Reference);
-  std::error_code ec;
-  if (fs::is_directory(ref))
-    for (const auto& e : fs::directory_iterator(ref, ec)) {
-      const std::string name = e.path().filename().string();
-      if (from_run(name) || fs::exists(e.path() / "sweep.json")) continue;  // a sweep the run replaces or drops
-      copy_tree(e.path(), out.file(name));
-    }
-  for (const auto& n : names) {
-    const fs::path to = out.file(n);
-    fs::create_directories(to, ec);
-    for (const char* f : kSweepFiles) {
-      std::string text = read_text(fresh + "/" + n + "/" + f);
-      if (std::string(f) == "sweep.json") {  // the sweep file as the checkout names it, not this machine's path
-        auto j = nlohmann::json::parse(text);
-        j["file"] = "bench/" + n + ".toml";
-        text = j.dump(2) + "\n";
+  // A write that fails (a full disk) leaves the old reference as it was: the new one is only beside it.
+  try {
+    std::error_code ec;
+    if (fs::is_directory(ref))
+      for (const auto& e : fs::directory_iterator(ref, ec)) {
+        const std::string name = e.path().filename().string();
+        if (from_run(name) || fs::exists(e.path() / "sweep.json")) continue;  // a sweep the run replaces or drops
+        tree_copy(e.path().string(), out.file(name));
       }
-      write_text((to / f).string(), text);
+    for (const auto& n : names) {
+      const fs::path to = out.file(n);
+      fs::create_directories(to, ec);
+      for (const char* f : kSweepFiles) {
+        std::string text = read_text(fresh + "/" + n + "/" + f);
+        if (std::string(f) == "sweep.json") {  // the sweep file as the checkout names it, not this machine's path
+          auto j = nlohmann::json::parse(text);
+          j["file"] = "bench/" + n + ".toml";
+          text = j.dump(2) + "\n";
+        }
+        write_text((to / f).string(), text);
+      }
+      // What the figures need beyond the tables (scripts/make-figures writes it), so that the
+      // reference rebuilds them: `scripts/make-figures results`.
+      if (const std::string fd = fresh + "/" + n + "/figure_data.json"; fs::is_regular_file(fd))
+        write_text((to / "figure_data.json").string(), read_text(fd));
     }
-    // What the figures need beyond the summaries (scripts/make-figures writes it), so that the
-    // reference rebuilds them: `scripts/make-figures results`.
-    if (const std::string fd = fresh + "/" + n + "/figure_data.json"; fs::is_regular_file(fd))
-      write_text((to / "figure_data.json").string(), read_text(fd));
+    for (const char* f : {"REPORT.md", "reproduce.json"})
+      if (fs::exists(fresh + "/" + f)) write_text(out.file(f), read_text(fresh + "/" + f));
+    for (const char* d : {"figures", "scenes"})
+      if (fs::is_directory(fresh + "/" + d)) tree_copy(fresh + "/" + d, out.file(d));
+    write_text(out.file(kReferenceMarker),
+               std::string(kReferenceMarkerText) +
+                   " (sabench compare --update): per sweep its runs.csv (what the runs computed), runs_timing.csv "
+                   "and summary_timing.json (what the clocks measured), the figures and REPORT.md. A sweep's "
+                   "summary.json is not kept: sabench.load rebuilds it from runs.csv. `scripts/run` compares a fresh "
+                   "run with it; nothing runs into it.\n");
+  } catch (const RuntimeError& e) {
+    throw RuntimeError(std::string(e.what()) + "; the reference '" + ref +
+                       (existed ? "' is as it was" : "' was not made"));
   }
-  for (const char* f : {"REPORT.md", "reproduce.json"})
-    if (fs::exists(fresh + "/" + f)) write_text(out.file(f), read_text(fresh + "/" + f));
-  for (const char* d : {"figures", "scenes"})
-    if (fs::is_directory(fresh + "/" + d)) copy_tree(fs::path(fresh) / d, out.file(d));
-  write_text(out.file(kReferenceMarker),
-             std::string(kReferenceMarkerText) +
-                 " (sabench compare --update): per sweep its runs.csv (what the runs computed), runs_timing.csv "
-                 "and summary_timing.json (what the clocks measured), the figures and REPORT.md. A sweep's "
-                 "summary.json is not kept: sabench.load rebuilds it from runs.csv. `scripts/run` compares a fresh "
-                 "run with it; nothing runs into it.\n");
   out.commit();
 }
 

@@ -25,14 +25,17 @@ void copy_dir_atomic(const fs::path& from, const fs::path& to) {
       to.parent_path() / (std::string(".") + to.filename().string() + ".partial-" + std::to_string(getpid()));
   std::error_code ec;
   fs::remove_all(tmp, ec);
-  fs::copy(from, tmp, fs::copy_options::recursive, ec);
-  if (!ec) {
-    fs::remove_all(to, ec);
-    fs::rename(tmp, to, ec);
+  try {
+    tree_copy(from.string(), tmp.string());
+  } catch (const RuntimeError&) {
+    fs::remove_all(tmp, ec);  // the error form: a failed clean-up must not hide why the copy failed
+    throw;
   }
+  fs::remove_all(to, ec);
+  fs::rename(tmp, to, ec);
   if (ec) {
     const std::string why = ec.message();
-    fs::remove_all(tmp, ec);  // the error form: a failed clean-up must not hide why the copy failed
+    fs::remove_all(tmp, ec);
     throw RuntimeError("cannot copy '" + from.string() + "' to '" + to.string() + "': " + why);
   }
 }
@@ -146,9 +149,8 @@ MergeOutcome merge_into(const std::string& out, const nlohmann::json& first,
       copy_dir_atomic(fs::path(d) / "runs" / id, fs::path(out) / "runs" / id);
       ++m.merged;
     }
-    if (fs::exists(fs::path(d) / "logs" / (id + ".log"), ec))
-      fs::copy_file(fs::path(d) / "logs" / (id + ".log"), fs::path(out) / "logs" / (id + ".log"),
-                    fs::copy_options::overwrite_existing, ec);
+    if (const std::string log = d + "/logs/" + id + ".log"; fs::exists(log, ec))
+      tree_copy(log, out + "/logs/" + id + ".log");  // a log that cannot be copied fails the merge
     write_text_atomic(out + "/runs/" + id + ".json", rec.dump(2) + "\n");
   }
   bar.update(done);

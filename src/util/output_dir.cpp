@@ -742,4 +742,65 @@ void write_text(const std::string& path, const std::string& text) {
   }
 }
 
+namespace {
+
+// One regular file's bytes, by read and write: errno is the system's reason at each step.
+void file_copy(const std::string& from, const std::string& to) {
+  const auto fail = [&](int err) {
+    throw RuntimeError("cannot copy '" + from + "' to '" + to + "': " + std::strerror(err));
+  };
+  const int in = ::open(from.c_str(), O_RDONLY | O_CLOEXEC);
+  if (in < 0) fail(errno);
+  const int out = ::open(to.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (out < 0) {
+    const int err = errno;
+    ::close(in);
+    fail(err);
+  }
+  char buf[1 << 16];
+  int err = 0;
+  for (;;) {
+    const ssize_t n = ::read(in, buf, sizeof(buf));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : 0;
+      break;
+    }
+    for (ssize_t done = 0; done < n && !err;) {
+      const ssize_t w = ::write(out, buf + done, static_cast<std::size_t>(n - done));
+      if (w >= 0) done += w;
+      else if (errno != EINTR) err = errno;
+    }
+    if (err) break;
+  }
+  ::close(in);
+  if (::close(out) != 0 && !err) err = errno;  // a network file system reports a full disk here
+  if (err) fail(err);
+}
+
+}  // namespace
+
+void tree_copy(const std::string& from, const std::string& to) {
+  const auto fail = [&](const std::string& why) {
+    throw RuntimeError("cannot copy '" + from + "' to '" + to + "': " + why);
+  };
+  const auto copy_one = [&](const fs::path& src, const fs::path& dst, fs::file_type type) {
+    std::error_code ec;
+    if (type == fs::file_type::directory) fs::create_directory(dst, ec);
+    else if (type == fs::file_type::regular) file_copy(src.string(), dst.string());
+    else if (type == fs::file_type::symlink) fs::copy_symlink(src, dst, ec);
+    else
+      fail("'" + src.string() + "' is " + path_kind(src.string()) + ": expected files, directories and symbolic links");
+    if (ec) fail(ec.message());
+  };
+  std::error_code ec;
+  const fs::file_type top = fs::status(from, ec).type();  // from itself as what it names
+  copy_one(from, to, top);
+  if (top != fs::file_type::directory) return;
+  for (auto it = fs::recursive_directory_iterator(from, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec))
+    copy_one(it->path(), fs::path(to) / it->path().lexically_relative(from), it->symlink_status(ec).type());
+  if (ec) fail(ec.message());
+}
+
 }  // namespace sa

@@ -190,4 +190,11 @@ std::string output_paths_shown(const std::string& text);
 // cannot be written.
 void write_text(const std::string& path, const std::string& text);
 
+// Copies the file or directory tree at from to to (a file replaced, a directory made; a symbolic
+// link copied as a link, never followed: it may loop or lead outside). RuntimeError naming both
+// paths and the system's reason, also for a FIFO, device or socket in the tree. Not
+// std::filesystem::copy: on a disk that fills mid-file it says "Input/output error" (libstdc++
+// reports sendfile's short count as EIO), not "No space left on device".
+void tree_copy(const std::string& from, const std::string& to);
+
 }  // namespace sa
