@@ -445,6 +445,12 @@ if mkdir -p "$tmp/full" && mount -t tmpfs -o size=60k tmpfs "$tmp/full" 2>/dev/n
   holds 1 "$tmp/full" "" "cannot copy '$tmp/sw/runs/" "No space left on device" -- "$sabench" merge "$tmp/sw" --out "$tmp/full/m"
   mount -o remount,size=20k "$tmp/full"
   holds 1 "$tmp/full" "" "No space left on device" -- "${spray[@]}" --out "$tmp/full/o"
+  # ffmpeg exits 0 after it could not write the trailer: a cut-off MP4 and exit 0 before.
+  if command -v ffmpeg >/dev/null && mount -o remount,size=8k "$tmp/full"; then
+    holds 1 "$tmp/full" "" "video '$tmp/full/v.mp4': ffmpeg reported an error" "No space left on device" -- \
+      "${spray[@]}" --out "$w/vfull" --video "$tmp/full/v.mp4"
+    [ ! -e "$w/vfull" ] || fail "a run whose video failed left its --out"
+  fi
   # compare --update onto a reference on a full disk: the new copy cannot be made beside it.
   mount -o remount,size=1m "$tmp/full" && cp -r "$R" "$tmp/full/R" && { head -c 2m /dev/zero >"$tmp/full/fill"; } 2>/dev/null
   holds 1 "$tmp/full" "" "No space left on device; the reference '$tmp/full/R' is as it was" -- \

@@ -162,6 +162,25 @@ TEST(Video, FailingFfmpegIsARuntimeErrorAtClose) {
   EXPECT_EQ(dir.entries(), 1);  // bin/ only
 }
 
+// ffmpeg 5.1 exits 0 after "Error writing trailer ...: No space left on device": what it says at
+// -loglevel error fails the video, and nothing is left.
+TEST(Video, FfmpegThatReportsAnErrorAndExitsZeroIsARuntimeError) {
+  TempDir dir;
+  FakeFfmpeg fake(dir, "/bin/cat >/dev/null\necho 'Error writing trailer: No space left on device' >&2\nexit 0\n");
+  VideoWriter video((dir.path / "run.mp4").string(), 32, 24, 25);
+  video.write(Image{32, 24, std::vector<unsigned char>(32 * 24 * 3, 0)});
+  try {
+    video.close();
+    FAIL() << "expected RuntimeError";
+  } catch (const RuntimeError& e) {
+    EXPECT_NE(std::string(e.what()).find("ffmpeg reported an error: Error writing trailer: No space left on device"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir.path / "run.mp4"));
+  EXPECT_EQ(dir.entries(), 1);  // bin/ only
+}
+
 // An ffmpeg that exits at once: the next frame is a RuntimeError, not a SIGPIPE.
 TEST(Video, FfmpegThatStopsReadingIsARuntimeError) {
   TempDir dir;

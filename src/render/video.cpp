@@ -91,11 +91,14 @@ std::string VideoWriter::finish() {
     while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
     }
     pid_ = -1;
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    // At -loglevel error any message is an error: ffmpeg 5.1 exits 0 after "Error writing trailer
+    // ...: No space left on device", leaving a cut-off MP4 that no player opens.
+    const std::string log = ffmpeg_log();
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
       err = "ffmpeg " + (WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
                                            : "was killed by signal " + std::to_string(WTERMSIG(status)));
-      if (const std::string log = ffmpeg_log(); !log.empty()) err += ": " + log;
-    }
+    else if (!log.empty()) err = "ffmpeg reported an error";
+    if (!err.empty() && !log.empty()) err += ": " + log;
   }
   if (log_fd_ >= 0) ::close(log_fd_);
   log_fd_ = -1;
