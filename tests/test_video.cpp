@@ -143,42 +143,37 @@ TEST(Video, MissingFfmpegIsARuntimeError) {
   EXPECT_EQ(dir.entries(), 0);
 }
 
-// An ffmpeg that reads everything and then fails: its exit status is checked at close, its
-// message passed on, and no file is left.
-TEST(Video, FailingFfmpegIsARuntimeErrorAtClose) {
+// The error of closing a one-frame video through a fake ffmpeg that reads everything and then
+// runs `tail` (its message and exit): "" if close succeeds. No file may be left either way.
+std::string close_error(const std::string& tail) {
   TempDir dir;
-  FakeFfmpeg fake(dir, "/bin/cat >/dev/null\necho 'fake encoder failure' >&2\nexit 3\n");
+  FakeFfmpeg fake(dir, "/bin/cat >/dev/null\n" + tail);
   VideoWriter video((dir.path / "run.mp4").string(), 32, 24, 25);
   video.write(Image{32, 24, std::vector<unsigned char>(32 * 24 * 3, 0)});
+  std::string msg;
   try {
     video.close();
-    FAIL() << "expected RuntimeError";
   } catch (const RuntimeError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("exited with status 3"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("fake encoder failure"), std::string::npos) << msg;
+    msg = e.what();
   }
   EXPECT_FALSE(fs::exists(dir.path / "run.mp4"));
   EXPECT_EQ(dir.entries(), 1);  // bin/ only
+  return msg;
+}
+
+// An ffmpeg that fails: its exit status is checked at close, its message passed on.
+TEST(Video, FailingFfmpegIsARuntimeErrorAtClose) {
+  const std::string msg = close_error("echo 'fake encoder failure' >&2\nexit 3\n");
+  EXPECT_NE(msg.find("exited with status 3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("fake encoder failure"), std::string::npos) << msg;
 }
 
 // ffmpeg 5.1 exits 0 after "Error writing trailer ...: No space left on device": what it says at
-// -loglevel error fails the video, and nothing is left.
+// -loglevel error fails the video.
 TEST(Video, FfmpegThatReportsAnErrorAndExitsZeroIsARuntimeError) {
-  TempDir dir;
-  FakeFfmpeg fake(dir, "/bin/cat >/dev/null\necho 'Error writing trailer: No space left on device' >&2\nexit 0\n");
-  VideoWriter video((dir.path / "run.mp4").string(), 32, 24, 25);
-  video.write(Image{32, 24, std::vector<unsigned char>(32 * 24 * 3, 0)});
-  try {
-    video.close();
-    FAIL() << "expected RuntimeError";
-  } catch (const RuntimeError& e) {
-    EXPECT_NE(std::string(e.what()).find("ffmpeg reported an error: Error writing trailer: No space left on device"),
-              std::string::npos)
-        << e.what();
-  }
-  EXPECT_FALSE(fs::exists(dir.path / "run.mp4"));
-  EXPECT_EQ(dir.entries(), 1);  // bin/ only
+  const std::string msg = close_error("echo 'Error writing trailer: No space left on device' >&2\nexit 0\n");
+  EXPECT_NE(msg.find("ffmpeg reported an error: Error writing trailer: No space left on device"), std::string::npos)
+      << msg;
 }
 
 // An ffmpeg that exits at once: the next frame is a RuntimeError, not a SIGPIPE.
