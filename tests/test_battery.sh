@@ -424,6 +424,22 @@ holds 2 "$w" "" "--out '$w/res_fifo' is not empty and is not a sabench result (i
   timeout 20 "${spray[@]}" --out "$w/res_fifo"
 mkdir -p "$w/rp_fifo" && mkfifo "$w/rp_fifo/reproduce.json"
 holds 2 "$w" "" "'$w/rp_fifo/reproduce.json' is a FIFO" -- timeout 20 "$sabench" reproduce --quick --out "$w/rp_fifo"
+# An interrupted reproduce is resumed by the command it prints: its root had no reproduce.json until
+# the end, and the resume was refused as "not empty". The resume is stopped once it is past that check.
+before=$(snap "$w")
+"$sabench" reproduce --quick --jobs 1 --no-figures --out "$tmp/rp_int" >/dev/null 2>"$tmp/rp_int.err" &
+hup_after $! exists "$tmp/rp_int/fig6/runs/0000.json"
+stopped $? 129 "$tmp/rp_int.err" "sabench: reproduce interrupted; resume with: sabench reproduce --quick --out $tmp/rp_int" \
+  "SIGHUP during a reproduce: its root is an earlier reproduce's"
+json "$tmp/rp_int/reproduce.json" 'm["finished"] is False and m["command"] == "sabench reproduce --quick"'
+"$sabench" reproduce --quick --jobs 1 --no-figures --out "$tmp/rp_int" >/dev/null 2>"$tmp/rp_int2.err" &
+pid=$!
+sleep 1
+kill -HUP $pid 2>/dev/null
+wait $pid
+rc=$?
+cases=$((cases + 1))
+if [ $rc -eq 129 ] || [ $rc -eq 0 ]; then echo "ok: [$rc] the resume it prints is taken"; else fail "the resume of an interrupted reproduce: exit $rc: $(cat "$tmp/rp_int2.err")"; fi
 holds 2 "$w" "" "command log '$w/fifo' is a FIFO" -- timeout 20 "$sabench" grasp --check --set operator.source=replay --set "operator.log=$w/fifo"
 # Messages: a scene that is no file named as what it is; a number that is no integer as such.
 holds 2 "$w" "" "scene '$w/d' is a directory: expected an MJCF .xml file" -- "${spray[@]}" --check --set "scene=$w/d"

@@ -63,6 +63,18 @@ void run_reproduce(const ReproduceArgs& a) {
   for (const auto& s : sweeps) sweep_dir_check(options(s).out, s, sweep_runs(s), a.fresh);
   for (const auto& s : sweeps) sweep_check(s, options(s));
   nlohmann::json log = nlohmann::json::array();
+  std::vector<std::string> cmd{"sabench", "reproduce"};
+  if (a.quick) cmd.push_back("--quick");
+  const auto record = [&](bool finished) {
+    nlohmann::json info = {{"command", shell_line(cmd)}, {"quick", a.quick}, {"finished", finished}, {"sweeps", log}};
+    if (finished) info["sweeps_wall_s"] = now_s() - t0;
+    info["context"] = machine_context();
+    write_text_atomic(root + "/reproduce.json", info.dump(2) + "\n");
+  };
+  // Written before the first run: a reproduce stopped by a signal, a kill or a reboot leaves the
+  // root of an earlier reproduce, which the same command resumes (the hint below).
+  output_parents_make(root + "/reproduce.json");
+  record(false);
   int worst = kExitOk;
   for (const auto& s : sweeps) {
     const SweepOptions o = options(s);
@@ -84,15 +96,7 @@ void run_reproduce(const ReproduceArgs& a) {
     if (code == kExitUsage) std::exit(code);
     worst = std::max(worst, code);
   }
-  const double sweeps_s = now_s() - t0;
-  std::vector<std::string> cmd{"sabench", "reproduce"};
-  if (a.quick) cmd.push_back("--quick");
-  nlohmann::json info = {{"command", shell_line(cmd)},
-                         {"quick", a.quick},
-                         {"sweeps", log},
-                         {"sweeps_wall_s", sweeps_s},
-                         {"context", machine_context()}};
-  write_text_atomic(root + "/reproduce.json", info.dump(2) + "\n");
+  record(true);
   if (a.figures) {
     const std::string py = "/usr/bin/python3 " + shell_line({src + "/scripts/make-figures"}) + " " + shell_line({root});
     std::cout << "== figures and report: " << py << "\n" << std::flush;
