@@ -107,6 +107,16 @@ out=$("$sabench" merge "$tmp/s1" --out "$tmp/half" 2>&1); rc=$?
 "$sabench" merge "$tmp/s1" "$tmp/s2" --out "$tmp/m" >/dev/null 2>&1 || fail "merge exit $?"
 $compare "$tmp/a" "$tmp/m" >"$tmp/cmp" 2>&1 || fail "shards merged vs whole: $(cat "$tmp/cmp")"
 ok "shards 1/2 and 2/2 merged equal the unsharded sweep; one shard alone is reported incomplete"
+# The command an incomplete merge prints completes it, for the sweep's --quick form too (it left
+# --quick out, and the sweep refused the merged directory as another sweep's).
+hint() { sed -n 's/.*complete them with: sabench //p' <<<"$1"; }
+eval "\"\$sabench\" $(hint "$out") --quiet" >/dev/null 2>&1 || fail "the merge's hint '$(hint "$out")' failed"
+$compare "$tmp/a" "$tmp/half" >"$tmp/cmp" 2>&1 || fail "the merge completed by its hint vs whole: $(cat "$tmp/cmp")"
+"$sabench" sweep "$tmp/tiny.toml" --quick --shard 1/2 --out "$tmp/q1" >/dev/null 2>&1 || fail "quick shard 1/2 exit $?"
+out=$("$sabench" merge "$tmp/q1" --out "$tmp/qhalf" 2>&1)
+[[ "$(hint "$out")" == *" --quick --out "* ]] || fail "the merge's hint for a --quick sweep: $out"
+eval "\"\$sabench\" $(hint "$out") --quiet" >/dev/null 2>&1 || fail "the merge's hint '$(hint "$out")' failed"
+ok "the command an incomplete merge prints completes it (its --quick form too)"
 "$sabench" sweep "$tmp/tiny2.toml" --shard 1/2 --out "$tmp/other" >/dev/null 2>&1
 out=$("$sabench" merge "$tmp/s1" "$tmp/other" --out "$tmp/mixed" 2>&1); rc=$?
 [ $rc -eq 2 ] && grep -q "comes from a different sweep" <<<"$out" || fail "merging two sweeps: exit $rc: $out"

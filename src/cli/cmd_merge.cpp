@@ -7,6 +7,7 @@
 
 #include "cli/common.hpp"
 #include "harness/merge.hpp"
+#include "harness/sweep_plan.hpp"
 #include "util/data_dir.hpp"
 #include "util/error.hpp"
 #include "util/output_dir.hpp"
@@ -48,10 +49,13 @@ void run_merge(const MergeArgs& a) {
     } catch (const InputError&) {  // no data directory: the hint says the file is not found
     }
   }
+  std::vector<std::string> sweep{"sabench", "sweep", file, "--out", a.out};  // as the sweep was: its --quick form too
+  if (m.quick) sweep.insert(sweep.begin() + 3, "--quick");
   const std::string how = std::filesystem::is_regular_file(file, ec)
-                              ? "complete them with: sabench sweep " + file + " --out " + a.out
+                              ? "complete them with: " + shell_line(sweep)
                               : "complete them by running the sweep file they came from (sweep.json names '" +
-                                    m.sweep_file + "', which is not found) with --out " + a.out;
+                                    m.sweep_file + "', which is not found)" + (m.quick ? " with --quick" : "") +
+                                    " with --out " + a.out;
   std::cerr << "sabench: " << (a.allow_incomplete ? "warning" : "error") << ": " << m.missing.size()
             << (m.missing.size() == 1 ? " run is" : " runs are") << " finished in no input (" << ids << "); " << how
             << "\n";

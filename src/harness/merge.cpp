@@ -138,6 +138,7 @@ MergeOutcome merge_into(const std::string& out, const nlohmann::json& first,
   MergeOutcome m;
   m.total = first.value("runs", 0);
   m.sweep_file = first.value("file", "");
+  m.quick = first.value("quick", false);
   Progress bar(static_cast<double>(chosen.size()), "merge " + first.value("sweep", std::string()), "runs", quiet);
   double done = 0;
   for (const auto& [i, src] : chosen) {

@@ -13,8 +13,9 @@ struct MergeOutcome {
   int total = 0;                     // runs in the sweep
   int merged = 0;                    // finished runs in out
   std::vector<std::string> missing;  // ids of runs finished in no input
-  std::string sweep_file;
-  int signal = 0;  // SIGINT, SIGTERM or SIGHUP stopped it between two runs (a new --out is removed)
+  std::string sweep_file;            // sweep.json's file
+  bool quick = false;                // sweep.json's quick: the sweep's --quick form
+  int signal = 0;                    // SIGINT, SIGTERM or SIGHUP stopped it between two runs (a new --out is removed)
 };
 
 // Throws InputError when an input is not a sweep directory or the inputs disagree. The runs copied
