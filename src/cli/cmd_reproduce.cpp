@@ -88,8 +88,9 @@ void run_reproduce(const ReproduceArgs& a) {
                    {"failed", r.failed},
                    {"wall_s", r.wall_s}});
     if (r.signal) {
-      std::cerr << "sabench: reproduce interrupted; resume with: sabench reproduce" << (a.quick ? " --quick" : "")
-                << (a.out.empty() ? "" : " --out " + a.out) << "\n";
+      std::vector<std::string> resume = cmd;
+      if (!a.out.empty()) resume.insert(resume.end(), {"--out", a.out});
+      std::cerr << "sabench: reproduce interrupted; resume with: " << shell_line(resume) << "\n";
       std::cout.flush();
       std::exit(code);
     }
