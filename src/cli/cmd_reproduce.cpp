@@ -120,7 +120,8 @@ namespace {
 void add_reproduce_command(CLI::App& app) {
   auto args = std::make_shared<ReproduceArgs>();
   CLI::App* cmd = app.add_subcommand("reproduce", "Run every sweep of bench/ and make the figures and REPORT.md");
-  cmd->add_flag("--quick", args->quick, "Small versions of the sweeps (about a minute); default --out out/quick");
+  cmd->add_flag("--quick", args->quick,
+                "Small versions of the sweeps (about 2 minutes on 2 cores); default --out out/quick");
   cmd->add_option("--jobs,-j", args->jobs, "Runs at a time (default: each sweep file's jobs, else the number of cores)")
       ->transform(int_arg(1, 4096));
   cmd->add_option("--out", args->out,
@@ -129,8 +130,9 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_flag("--fresh", args->fresh, "Discard earlier results of the sweeps first");
   cmd->add_flag("!--no-figures", args->figures, "Skip scripts/make-figures");
   cmd->footer(
-      "Examples:\n  sabench reproduce --quick     (about a minute)\n  sabench reproduce             (the main job's "
-      "sweeps, about 30 minutes on 2 cores)\nWrites into --out: one folder per sweep of bench/ (as sabench sweep), "
+      "Examples:\n  sabench reproduce --quick     (about 2 minutes on 2 cores)\n  sabench reproduce             (the "
+      "main job's "
+      "sweeps, about 20 minutes on 2 cores)\nWrites into --out: one folder per sweep of bench/ (as sabench sweep), "
       "figures/ and REPORT.md (open it first); then: sabench compare OUT.");
   cmd->callback([args] { run_reproduce(*args); });
 }
