@@ -428,7 +428,11 @@ holds 2 "$w" "" "'$w/rp_fifo/reproduce.json' is a FIFO" -- timeout 20 "$sabench"
 # the end, and the resume was refused as "not empty". The resume is stopped once it is past that check.
 before=$(snap "$w")
 "$sabench" reproduce --quick --jobs 1 --no-figures --out "$tmp/rp_int" >/dev/null 2>"$tmp/rp_int.err" &
-hup_after $! exists "$tmp/rp_int/fig6/runs/0000.json"
+pid=$!
+# Past the check pass of every sweep (a minute and more under the sanitizers), into the first runs.
+for _ in $(seq 6000); do [ -e "$tmp/rp_int/fig6/runs/0000.json" ] && break; sleep 0.1; done
+kill -HUP $pid
+wait $pid
 stopped $? 129 "$tmp/rp_int.err" "sabench: reproduce interrupted; resume with: sabench reproduce --quick --out $tmp/rp_int" \
   "SIGHUP during a reproduce: its root is an earlier reproduce's"
 json "$tmp/rp_int/reproduce.json" 'm["finished"] is False and m["command"] == "sabench reproduce --quick"'

@@ -130,10 +130,11 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_flag("--fresh", args->fresh, "Discard earlier results of the sweeps first");
   cmd->add_flag("!--no-figures", args->figures, "Skip scripts/make-figures");
   cmd->footer(
-      "Examples:\n  sabench reproduce --quick     (about 2 minutes on 2 cores)\n  sabench reproduce             (the "
-      "main job's "
-      "sweeps, about 20 minutes on 2 cores)\nWrites into --out: one folder per sweep of bench/ (as sabench sweep), "
-      "figures/ and REPORT.md (open it first); then: sabench compare OUT.");
+      "Examples:\n"
+      "  sabench reproduce --quick     (about 2 minutes on 2 cores)\n"
+      "  sabench reproduce             (the main job's sweeps, about 20 minutes on 2 cores)\n"
+      "Writes into --out: one folder per sweep of bench/ (as sabench sweep), figures/ and REPORT.md (open it "
+      "first); then: sabench compare OUT.");
   cmd->callback([args] { run_reproduce(*args); });
 }
 

@@ -749,7 +749,7 @@ void file_copy(const std::string& from, const std::string& to) {
   const auto fail = [&](int err) {
     throw RuntimeError("cannot copy '" + from + "' to '" + to + "': " + std::strerror(err));
   };
-  const int in = ::open(from.c_str(), O_RDONLY | O_CLOEXEC);
+  const int in = ::open(from.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);  // never blocks on a FIFO put there since
   if (in < 0) fail(errno);
   const int out = ::open(to.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (out < 0) {
