@@ -424,6 +424,29 @@ holds 2 "$w" "" "--out '$w/res_fifo' is not empty and is not a sabench result (i
   timeout 20 "${spray[@]}" --out "$w/res_fifo"
 mkdir -p "$w/rp_fifo" && mkfifo "$w/rp_fifo/reproduce.json"
 holds 2 "$w" "" "'$w/rp_fifo/reproduce.json' is a FIFO" -- timeout 20 "$sabench" reproduce --quick --out "$w/rp_fifo"
+# A sweep's config file edited while the sweep runs: the runs read the file, so later runs were
+# another sweep's under this one's hash (exit 0). Now the sweep stops: exit 2, the run that may have
+# read the edit goes, the finished ones stay, and with the file restored the same command resumes.
+printf '[operator]\npoints = 20\nrows = 1\n[run]\napproach_cycles = 5\n[render]\nenabled = false\n' >"$tmp/cfg_edit.toml"
+printf 'experiment = "spray"\nconfig = "cfg_edit.toml"\nrepetitions = 4\njobs = 1\n' >"$tmp/sw_edit.toml"
+"$sabench" sweep "$tmp/sw_edit.toml" --out "$tmp/sw_edit" --quiet >/dev/null 2>"$tmp/sw_edit.err" &
+pid=$!
+for _ in $(seq 6000); do [ -e "$tmp/sw_edit/runs/0000.json" ] && break; sleep 0.01; done
+sed -i 's/points = 20/points = 40/' "$tmp/cfg_edit.toml"
+wait $pid
+rc=$?
+cases=$((cases + 1))
+if [ $rc -ne 2 ] || ! grep -qF "the config file '$tmp/cfg_edit.toml' changed while the sweep ran" "$tmp/sw_edit.err"; then
+  fail "a config file edited during its sweep: exit $rc: $(cat "$tmp/sw_edit.err")"
+elif [ "$(ls "$tmp/sw_edit/runs" | grep -c json)" -ne "$(($(wc -l <"$tmp/sw_edit/runs.csv") - 1))" ] ||
+  [ -n "$(comm -13 <(ls "$tmp/sw_edit/runs" | sed -n 's/\.json$//p') <(ls "$tmp/sw_edit/runs" | grep -v json))" ]; then
+  fail "a config file edited during its sweep left a run without its record: $(ls "$tmp/sw_edit/runs")"
+else
+  echo "ok: [2] a config file edited during its sweep stops it"
+fi
+sed -i 's/points = 40/points = 20/' "$tmp/cfg_edit.toml"
+holds 0 "$w" "" -- "$sabench" sweep "$tmp/sw_edit.toml" --out "$tmp/sw_edit" --quiet
+[ "$(grep -c '^000[0-3],ok,' "$tmp/sw_edit/runs.csv")" -eq 4 ] || fail "the resumed sweep: $(cat "$tmp/sw_edit/runs.csv" | cut -c1-40)"
 # An interrupted reproduce is resumed by the command it prints: its root had no reproduce.json until
 # the end, and the resume was refused as "not empty". The resume is stopped once it is past that check.
 before=$(snap "$w")

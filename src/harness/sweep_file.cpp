@@ -264,12 +264,7 @@ void sweep_size_check(const Parser& p, const toml::table& root, const SweepFile&
 // comments or layout: a comment added there is the same sweep).
 std::string sweep_hash(const SweepFile& s) {
   std::string canon = "experiment=" + s.experiment + "\n";
-  if (!s.config.empty()) {
-    std::string values;
-    const Config c = Config::load(s.config);
-    for (const auto& [key, e] : c.entries()) values += key + "=" + value_text(e.value) + "\n";
-    canon += "config=" + hash_hex(values) + "\n";
-  }
+  if (!s.config.empty()) canon += "config=" + s.config_digest + "\n";
   for (const auto& a : s.base) canon += "base:" + a.set() + "\n";
   for (const auto& g : s.grid) {
     canon += "grid:" + g.key + "=";
@@ -329,8 +324,16 @@ SweepFile sweep_file_load(const std::string& path, bool quick) {
   s.grid = sweep_grid(p, root);
   s.cases = sweep_cases(p, root, s.grid);
   sweep_size_check(p, root, s);
+  if (!s.config.empty()) s.config_digest = sweep_config_digest(s.config);
   s.hash = sweep_hash(s);
   return s;
+}
+
+std::string sweep_config_digest(const std::string& config) {
+  const Config c = Config::load(config);  // named: a range-for over a temporary's entries() dangles
+  std::string values;
+  for (const auto& [key, e] : c.entries()) values += key + "=" + value_text(e.value) + "\n";
+  return hash_hex(values);
 }
 
 }  // namespace sa

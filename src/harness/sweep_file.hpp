@@ -51,8 +51,9 @@ struct SweepFile {
   std::string path;  // as given
   std::string name;  // file stem: the default output is results/NAME
   std::string description;
-  std::string experiment;  // a registered experiment (episode/experiment.hpp)
-  std::string config;      // base config file (resolved path) or ""
+  std::string experiment;     // a registered experiment (episode/experiment.hpp)
+  std::string config;         // base config file (resolved path) or ""
+  std::string config_digest;  // of its keys and values (sweep_config_digest), part of the hash
   std::vector<Assignment> base;
   std::vector<GridAxis> grid;
   std::vector<std::vector<Assignment>> cases;  // at least one (possibly empty) case
@@ -64,6 +65,10 @@ struct SweepFile {
 
 // Parses and checks the file; with quick, applies its [quick] table first. Throws InputError.
 SweepFile sweep_file_load(const std::string& path, bool quick = false);
+
+// The digest of a config file's keys and values (not its comments or layout). The runs read the
+// file themselves, so sweep_run checks it again around every run. Throws InputError (Config::load).
+std::string sweep_config_digest(const std::string& config);
 
 // A TOML value as the text shown in tables: strings without their quotes.
 std::string value_display(const std::string& toml_text);

@@ -172,7 +172,29 @@ struct SweepPool {
   std::mutex mu;                  // guards active, usage_error, worker_error and stderr
   std::set<pid_t> active;
   std::string usage_error, worker_error;  // the first run that refused its config; an exception in a worker
+  std::string config_error;               // the config file changed while the sweep ran
 };
+
+// Whether the sweep's config file still has the keys and values the sweep's hash covers: the
+// children read the file, so an edit while the sweep runs would give runs of another sweep under
+// this one's hash. Sets w.config_error (and halts) when it does not.
+bool config_kept(SweepPool& w, const RunSpec& r) {
+  if (w.s.config.empty()) return true;
+  std::string now;
+  try {
+    now = sweep_config_digest(w.s.config);
+  } catch (const std::exception& e) {
+    now = std::string("unreadable: ") + e.what();
+  }
+  if (now == w.s.config_digest) return true;
+  std::lock_guard<std::mutex> lock(w.mu);
+  w.halt = true;
+  if (w.config_error.empty())
+    w.config_error = "the config file '" + w.s.config +
+                     "' changed while the sweep ran (its keys and values had digest " + w.s.config_digest + ", now " +
+                     now + "): run " + r.id + " was not recorded";
+  return false;
+}
 
 // The runs of this shard not finished in the directory yet.
 std::vector<const RunSpec*> pending_runs(const std::vector<RunSpec>& runs, const SweepOptions& o, SweepOutcome& out) {
@@ -226,6 +248,7 @@ bool run_one(SweepPool& w, const RunSpec& r) {
   auto argv = run_command(w.s, r, w.binary, run_dir(w.o.out, r));
   argv.insert(argv.end() - 2, "--quiet");  // before --out: a run's progress would only fill its log
   if (w.o.video && r.seed == w.s.seeds.front()) argv.insert(argv.end() - 2, {"--video", "video.mp4"});
+  if (!config_kept(w, r)) return false;
   const double started = now_s();
   pid_t pid;
   {
@@ -241,6 +264,12 @@ bool run_one(SweepPool& w, const RunSpec& r) {
   }
   if (e.code != 0 && g_signal) {  // stopped by us: the run never happened
     run_discard(w.o.out, r, pid);
+    ++w.discarded;
+    return true;
+  }
+  if (!config_kept(w, r)) {  // it may have read the other config: its result goes
+    run_discard(w.o.out, r, pid);
+    fs::remove_all(run_dir(w.o.out, r), ec);
     ++w.discarded;
     return true;
   }
@@ -343,6 +372,13 @@ SweepOutcome sweep_run(const SweepFile& s, const SweepOptions& o) {
     sweep_results_write(o.out);  // the runs finished so far stay usable
     throw RuntimeError("the sweep stopped: " + w.worker_error + " (" + std::to_string(w.done) + " runs recorded in " +
                        o.out + "; rerunning the command continues)");
+  }
+  if (!w.config_error.empty()) {
+    sweep_results_write(o.out);  // the runs finished so far stay usable
+    throw InputError("sweep: " + w.config_error + "; " + std::to_string(w.done) + (w.done == 1 ? " run" : " runs") +
+                     " finished before " + (w.done == 1 ? "is" : "are") + " kept in " + o.out +
+                     ". Restore the file and rerun the command to resume, or pass --fresh to run the sweep " +
+                     "again with the file as it is now");
   }
   if (!out.usage_error.empty() && created && w.done == 0) {
     // Exit 2 writes nothing: a directory this sweep made for runs that all refused their config goes.
