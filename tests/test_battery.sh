@@ -886,4 +886,53 @@ if [ -d "$pymod/sabench" ]; then
   holds 1 "$w" "" "InputError: register_arbiter: fn 3: expected a function of ArbiterInput" -- py "register_arbiter('mine', 3)"
 fi
 
+echo "--- 18. ninth round (issue 19): a signal after compare --update's swap, a closed stdout, new inputs"
+# A signal at any moment of compare --update --report: either nothing changed (the reference as it
+# was, no report) or the new reference and its report are both in place and said so (stdout's line,
+# or the signal's line); never the new reference alone, nor without a word (round 8: exit 143, the
+# report lost). The old reference's 20000 files make the time after the swap (their removal) long.
+rm -rf "$tmp/R18" && cp -r "$R" "$tmp/R18" && mkdir "$tmp/R18/microbench" && (cd "$tmp/R18/microbench" && seq 20000 | xargs touch)
+t0=$(date +%s%N)
+"$sabench" compare "$tmp/F" "$tmp/R18" --update --report "$tmp/rep18.md" >/dev/null 2>&1 || fail "compare --update of R18 failed"
+ms=$((($(date +%s%N) - t0) / 1000000))
+declare -A ended=()
+for sig in TERM INT HUP; do
+  for pct in 15 35 50 65 80 95; do
+    cases=$((cases + 1))
+    rm -f "$tmp/rep18.md"
+    ino=$(stat -c %i "$tmp/R18")
+    env --default-signal="$sig" "$sabench" compare "$tmp/F" "$tmp/R18" --update --report "$tmp/rep18.md" >"$tmp/u18.out" 2>"$tmp/u18.err" &
+    pid=$!
+    sleep "$(printf '%d.%03d' $((ms * pct / 100000)) $((ms * pct / 100 % 1000)))"
+    kill -"$sig" $pid 2>/dev/null
+    wait $pid
+    rc=$?
+    what="SIG$sig at $pct% of ${ms} ms: exit $rc"
+    left=$(find "$tmp" -maxdepth 1 -name '.R18.*' -o -maxdepth 1 -name '.rep18.md.*')
+    if [ "$(stat -c %i "$tmp/R18")" = "$ino" ]; then
+      if [ -e "$tmp/rep18.md" ] || [ $rc -eq 0 ] || { [ -s "$tmp/u18.err" ] && ! grep -qF "the reference '$tmp/R18' is as it was" "$tmp/u18.err"; }; then
+        fail "$what, the reference as it was, but: report $(ls "$tmp/rep18.md" 2>/dev/null), $(cat "$tmp/u18.err")"
+        continue
+      fi
+      ended[unchanged]=$((${ended[unchanged]:-0} + 1))
+    elif [ ! -s "$tmp/rep18.md" ] || ! grep -qF "is now the reference" "$tmp/u18.out" ||
+      { [ $rc -ne 0 ] && ! grep -qF "the reference '$tmp/R18' was complete and is in place" "$tmp/u18.err"; }; then
+      fail "$what, the reference updated, but: report $(ls "$tmp/rep18.md" 2>/dev/null), $(cat "$tmp/u18.out" "$tmp/u18.err")"
+      continue
+    else
+      ended[updated]=$((${ended[updated]:-0} + 1))
+    fi
+    [ -z "$left" ] || fail "$what: left $left"
+  done
+done
+echo "ok: compare --update --report under SIGTERM, SIGINT, SIGHUP at 6 moments: ${ended[unchanged]:-0} left all as it was, ${ended[updated]:-0} updated both and said so"
+# A closed stdout (>&-): grasp said "cannot write to standard output" without the reason (its trial
+# line's failed write came first), spray with it; the same for a full disk. Both keep their results.
+g18=(--set task.objects=1 --trials 1 --set render.enabled=false --set run.time_limit=2 --quiet)
+holds 1 "$w" g18 "sabench: error: cannot write to standard output: Bad file descriptor" -- bash -c 'exec "$@" >&-' - "$sabench" grasp "${g18[@]}" --out "$w/g18"
+[ -s "$w/g18/metrics.json" ] || fail "grasp >&-: the results are gone"
+holds 1 "$w" s18 "sabench: error: cannot write to standard output: Bad file descriptor" -- bash -c 'exec "$@" >&-' - "${spray[@]}" --out "$w/s18"
+[ -s "$w/s18/metrics.json" ] || fail "spray >&-: the results are gone"
+holds 1 "$w" g18 "sabench: error: cannot write to standard output: No space left on device" -- bash -c 'exec "$@" >/dev/full' - "$sabench" grasp "${g18[@]}" --out "$w/g18"
+
 finish test_battery

@@ -57,27 +57,36 @@ void run_compare(CompareArgs a) {
   // The report is written beside its path from the start, and moved into place at the end.
   const std::unique_ptr<OutputFile> report =
       a.report.empty() ? nullptr : std::make_unique<OutputFile>(a.report, kReportFormat, "--report");
-  const auto write_report = [&](const std::string& md) {
-    if (!report) return;
-    write_text(report->tmp(),
-               std::string(kReportFormat.magic) + "\n# " + a.fresh + " against the reference " + a.ref + "\n\n" + md);
-    report->commit();
+  const auto report_text = [&](const std::string& md) {
+    if (report)
+      write_text(report->tmp(),
+                 std::string(kReportFormat.magic) + "\n# " + a.fresh + " against the reference " + a.ref + "\n\n" + md);
+  };
+  // With --update, the report is written before the swap and moved into place with it, and the
+  // update said, before a signal can stop sabench: never a new reference without a word of it.
+  const auto update = [&] {
+    reference_write(a.fresh, a.ref, [&] {
+      std::cout << "compare --update: " << a.ref << " is now the reference of " << a.fresh << "\n" << std::flush;
+      try {
+        if (report) report->commit();
+      } catch (const std::exception& e) {
+        throw RuntimeError("compare --update: the reference '" + a.ref + "' is updated (complete, in place), but " +
+                           e.what());
+      }
+    });
   };
   if (a.update && !std::filesystem::exists(a.ref)) {  // the first reference: nothing to compare with
-    reference_write(a.fresh, a.ref);
-    std::cout << "compare --update: " << a.ref << " is now the reference of " << a.fresh << "\n";
-    write_report("No reference existed at " + a.ref + ": nothing was compared; compare --update made " + a.fresh +
-                 " the reference.\n");
+    report_text("No reference existed at " + a.ref + ": nothing was compared; compare --update made " + a.fresh +
+                " the reference.\n");
+    update();
     return;
   }
   const Comparison c = reference_compare(a.fresh, a.ref, a.o);
   const std::string md = c.markdown();
   std::cout << "Results of " << a.fresh << " against the reference " << a.ref << ":\n\n" << md;
-  if (a.update) {
-    reference_write(a.fresh, a.ref);
-    std::cout << "compare --update: " << a.ref << " is now the reference of " << a.fresh << "\n";
-  }
-  write_report(md);
+  report_text(md);
+  if (a.update) update();
+  else if (report) report->commit();
   std::cout.flush();
   if (!a.update && !c.matches()) std::exit(kExitRuntime);
 }

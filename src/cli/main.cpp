@@ -5,6 +5,10 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <streambuf>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <mujoco/mujoco.h>
@@ -35,10 +39,69 @@ std::string shown(const char* what) {
 
 void mujoco_warning(const char* msg) { std::fprintf(stderr, "sabench: MuJoCo warning: %s\n", msg); }
 
+// std::cout's buffer: fd 1 in blocks (lines on a terminal), keeping the reason (errno) of the first
+// write that failed. std::cout keeps only that one failed: a trial line flushed mid-run under
+// `>&-` or `> /dev/full` lost its "Bad file descriptor" by the time main said so.
+class StdoutBuf : public std::streambuf {
+ public:
+  StdoutBuf() : old_(std::cout.rdbuf(this)), lines_(isatty(STDOUT_FILENO) == 1) { setp(buf_, buf_ + sizeof(buf_)); }
+  ~StdoutBuf() override {
+    sync();
+    std::cout.rdbuf(old_);  // exit's flush of std::cout comes after this object
+  }
+  StdoutBuf(const StdoutBuf&) = delete;
+  StdoutBuf& operator=(const StdoutBuf&) = delete;
+  bool failed() const { return failed_; }
+  int error() const { return error_; }  // 0: no reason given (a write of 0 bytes)
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (sync() != 0) return traits_type::eof();
+    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+    *pptr() = traits_type::to_char_type(c);
+    pbump(1);
+    return lines_ && c == '\n' ? (sync() == 0 ? c : traits_type::eof()) : c;
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    const std::streamsize put = std::streambuf::xsputn(s, n);
+    if (lines_ && std::memchr(s, '\n', static_cast<std::size_t>(put)) && sync() != 0) return 0;
+    return put;
+  }
+  int sync() override {
+    const char* p = pbase();
+    auto n = static_cast<std::size_t>(pptr() - pbase());
+    setp(buf_, buf_ + sizeof(buf_));
+    while (n > 0 && !failed_) {
+      const ssize_t w = write(STDOUT_FILENO, p, n);
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0) {
+        failed_ = true;
+        error_ = w < 0 ? errno : 0;
+        break;
+      }
+      p += w;
+      n -= static_cast<std::size_t>(w);
+    }
+    return failed_ ? -1 : 0;
+  }
+
+ private:
+  char buf_[4096];
+  std::streambuf* old_;
+  bool lines_, failed_ = false;
+  int error_ = 0;
+};
+
 }  // namespace
 
 // A function try block: nothing escapes main (an exception there would end in std::terminate).
 int main(int argc, char** argv) try {
+  // A standard stream closed by the caller (`>&-`) keeps its number, open for reading only (a write
+  // to it fails, EBADF, as it would closed): else the first file sabench opens would get it, and
+  // what it prints would go into the results.
+  for (int fd = STDIN_FILENO; fd <= STDERR_FILENO; ++fd)
+    if (fcntl(fd, F_GETFD) < 0 && errno == EBADF && open("/dev/null", O_RDONLY) != fd) break;
+  static StdoutBuf out;
   mju_user_error = mujoco_error;
   mju_user_warning = mujoco_warning;
 
@@ -89,12 +152,14 @@ int main(int argc, char** argv) try {
     std::fprintf(stderr, "sabench: error: %s\n", shown(e.what()).c_str());
     code = sa::kExitRuntime;
   }
-  // What the user asked to see did not arrive (e.g. > /dev/full): a failure, not a success.
+  // What the user asked to see did not arrive (e.g. > /dev/full): a failure, not a success. The
+  // reason is the first failed write's (std::cout's), else C stdio's.
   errno = 0;
   std::cout.flush();
-  if (!std::cout || std::fflush(stdout) != 0) {
-    std::fprintf(stderr, "sabench: error: cannot write to standard output%s%s\n", errno ? ": " : "",
-                 errno ? std::strerror(errno) : "");
+  const int err = out.failed() ? out.error() : std::fflush(stdout) != 0 ? errno : 0;
+  if (out.failed() || !std::cout || std::ferror(stdout)) {
+    std::fprintf(stderr, "sabench: error: cannot write to standard output%s%s\n", err ? ": " : "",
+                 err ? std::strerror(err) : "");
     if (code == sa::kExitOk) code = sa::kExitRuntime;
   }
   return code;

@@ -297,7 +297,7 @@ bool from_run(const std::string& name) {
 
 }  // namespace
 
-void reference_write(const std::string& fresh, const std::string& ref) {
+void reference_write(const std::string& fresh, const std::string& ref, const std::function<void()>& committed) {
   // Everything is checked before anything is written: the run complete, the two apart, ref a
   // reference (or new), so that a bad update leaves the reference exactly as it was.
   if (!fs::is_directory(fresh)) throw InputError("compare --update: '" + fresh + "' is not a directory");
@@ -372,7 +372,9 @@ void reference_write(const std::string& fresh, const std::string& ref) {
     throw RuntimeError(std::string(e.what()) + "; the reference '" + ref +
                        (existed ? "' is as it was" : "' was not made"));
   }
+  const SignalsBlocked held;  // a signal in the swap or after it acts once `committed` is done
   out.commit();
+  if (committed) committed();
 }
 
 }  // namespace sa

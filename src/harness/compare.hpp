@@ -13,6 +13,7 @@
 // build may change floating point in the last digits: relative tol), trajectories (digests)
 // identical or not; timings (the medians of runs_timing.csv) as ratios new/reference within a
 // band (machines differ: a timing outside the band is reported, not a failure).
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -54,7 +55,9 @@ Comparison reference_compare(const std::string& fresh, const std::string& ref, c
 // earlier reference holds besides sweeps and the run's files (microbench/, baseline/) is carried
 // over; its sweeps that the fresh run does not have are dropped. InputError, with ref untouched,
 // when fresh is not a complete reproduce output, overlaps ref, or ref is not a reference.
-void reference_write(const std::string& fresh, const std::string& ref);
+// `committed` runs right after the swap with SIGINT, SIGTERM and SIGHUP held (SignalsBlocked): once
+// the new reference is in place, what the caller says of it (the report, the line) is not cut off.
+void reference_write(const std::string& fresh, const std::string& ref, const std::function<void()>& committed = {});
 
 // Whether dir is the root of a reference written by reference_write (its REFERENCE marker).
 bool is_reference(const std::string& dir);

@@ -102,6 +102,21 @@ void remove_tree_signal_safe(int at, const char* name, int depth) {
 
 void on_signal(int sig) {
   const int saved_errno = errno;
+  // One line for every output alive: "sabench: interrupted by SIG: CLAUSE; CLAUSE".
+  bool said = false;
+  const auto clause = [&](const char* a, const char* b, const char* c) {
+    if (said) {
+      write_err("; ");
+    } else {
+      write_err("sabench: interrupted by ");
+      write_err(signal_name(sig));
+      write_err(": ");
+    }
+    said = true;
+    write_err(a);
+    write_err(b);
+    write_err(c);
+  };
   for (Slot& s : g_slots) {
     // commit() runs with the signals blocked in its thread: wait (another thread runs this) until
     // its renames are done, at most 10 s.
@@ -112,15 +127,16 @@ void on_signal(int sig) {
     const int st = s.state.load();
     if (st == kWriting) {
       remove_tree_signal_safe(AT_FDCWD, s.tmp, 0);
-      write_err("sabench: interrupted by ");
-      write_err(signal_name(sig));
-      write_err(": the partial results were removed, ");
-      write_err(s.shown);
-      write_err(" is as it was\n");
-    } else if (st == kCommitted && s.old[0] != '\0') {
-      remove_tree_signal_safe(AT_FDCWD, s.old, 0);
+      clause("the partial results were removed, ", s.shown, " is as it was");
+    } else if (st == kCommitted) {
+      // Complete and in place: said, so that nobody is left with new results and no word of them.
+      // What is left beside it goes: the old results, an OutputFile's emptied hidden directory.
+      if (s.old[0] != '\0') remove_tree_signal_safe(AT_FDCWD, s.old, 0);
+      remove_tree_signal_safe(AT_FDCWD, s.tmp, 0);
+      clause("", s.shown, " was complete and is in place");
     }
   }
+  if (said) write_err("\n");
   // The previous action: by default the process ends by this signal (its parent sees that).
   sigaction(sig, &g_old[signal_slot(sig)], nullptr);
   errno = saved_errno;
@@ -172,20 +188,6 @@ void slot_release(int i) {
   }
 }
 
-// Blocks SIGINT, SIGTERM and SIGHUP in this thread for its lifetime (a pending one comes after).
-struct SignalsBlocked {
-  sigset_t old{};
-  SignalsBlocked() {
-    sigset_t set;
-    sigemptyset(&set);
-    for (int sig : kSignals) sigaddset(&set, sig);
-    pthread_sigmask(SIG_BLOCK, &set, &old);
-  }
-  ~SignalsBlocked() { pthread_sigmask(SIG_SETMASK, &old, nullptr); }
-  SignalsBlocked(const SignalsBlocked&) = delete;
-  SignalsBlocked& operator=(const SignalsBlocked&) = delete;
-};
-
 // Whether pid is a live process. A zombie is not: a child of a killed sweep is reparented, and in
 // a container nobody may ever reap it.
 bool process_running(int pid) {
@@ -197,6 +199,15 @@ bool process_running(int pid) {
 }
 
 }  // namespace
+
+SignalsBlocked::SignalsBlocked() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int sig : kSignals) sigaddset(&set, sig);
+  pthread_sigmask(SIG_BLOCK, &set, &old_);
+}
+
+SignalsBlocked::~SignalsBlocked() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
 
 const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP"; }
 

@@ -17,6 +17,8 @@
 // a shell). A signal during commit() waits for the renames to finish (the new results are then
 // complete). Only SIGKILL can leave the hidden siblings behind; the next OutputDir of the same DIR
 // removes them (output_dir_remove_stale).
+#include <signal.h>
+
 #include <string>
 #include <string_view>
 #include <vector>
@@ -80,6 +82,20 @@ void output_path_check(const std::string& path, const std::string& what, bool si
 
 // "SIGINT", "SIGTERM" or "SIGHUP" (the signals sabench handles); async-signal-safe.
 const char* signal_name(int sig);
+
+// Holds SIGINT, SIGTERM and SIGHUP in this thread for its lifetime; one that comes meanwhile acts
+// when it ends. For what must finish once begun: commit's renames, and compare --update's report and
+// its word of the new reference after the swap.
+class SignalsBlocked {
+ public:
+  SignalsBlocked();
+  ~SignalsBlocked();
+  SignalsBlocked(const SignalsBlocked&) = delete;
+  SignalsBlocked& operator=(const SignalsBlocked&) = delete;
+
+ private:
+  sigset_t old_{};
+};
 
 // The real absolute path: symbolic links of the existing part resolved, ".", ".." and trailing
 // "/" removed.
