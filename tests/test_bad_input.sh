@@ -63,7 +63,7 @@ expect 2 "mode 'hindsight': this task has no discrete candidate goals" -- "${spr
 expect 2 "--seed" "-1" -- "${spray[@]}" --seed -1 --out "$out"
 expect 2 "--seed" "abc" -- "${spray[@]}" --seed abc --out "$out"
 expect 2 "--out is required" -- "${spray[@]}"
-expect 2 "A subcommand is required" -- "$sabench"
+expect 2 "expected a subcommand, one of compare, config" -- "$sabench"
 expect 2 "key 'operator.source' = \"replay\" needs operator.log" -- "$sabench" grasp --set operator.source=replay --set render.enabled=false --out "$out"
 expect 2 "--set grasp.mode=\"direct\": key 'grasp.mode' was renamed to 'mode'" -- "$sabench" grasp --set 'grasp.mode="direct"' --out "$out"
 

@@ -115,31 +115,65 @@ int main(int argc, char** argv) try {
 
   int code = sa::kExitOk;
   try {
+    // `sabench help [SUBCOMMAND]` is `sabench [SUBCOMMAND] --help`, as git and others take it.
+    std::vector<std::string> args(argv + 1, argv + argc);
+    if (!args.empty() && args[0] == "help") {
+      args.erase(args.begin());
+      if (args.size() > 1) throw sa::InputError("help: expected at most one subcommand, got " + sa::join(args, " "));
+      args.emplace_back("--help");
+    }
     // A mistyped subcommand: named, with the nearest ones (CLI11 would say only that one is required).
     std::vector<std::string> names;
     for (const CLI::App* c : app.get_subcommands({})) names.push_back(c->get_name());
-    if (argc > 1 && argv[1][0] != '-' && std::find(names.begin(), names.end(), argv[1]) == names.end()) {
-      throw sa::InputError("'" + std::string(argv[1]) + "' is not a subcommand" + sa::did_you_mean(argv[1], names) +
+    const std::string first = args.empty() ? "" : args[0];
+    if (!first.empty() && first[0] != '-' && std::find(names.begin(), names.end(), first) == names.end())
+      throw sa::InputError("'" + first + "' is not a subcommand" + sa::did_you_mean(first, names) +
                            ": expected one of " + sa::join(names));
-    }
     // An option before any subcommand: sabench itself has only --help and --version.
-    const std::string first = argc > 1 ? argv[1] : "";
     if (!first.empty() && first[0] == '-' && first != "-h" && first != "--help" && first != "--version")
       throw sa::InputError("'" + first + "' is not an option of sabench itself (only --help and --version): " +
                            "expected a subcommand first, one of " + sa::join(names));
-    app.parse(argc, argv);
+    if (args.empty())
+      throw sa::InputError("expected a subcommand, one of " + sa::join(names) +
+                           " (sabench SUBCOMMAND --help lists its options)");
+    app.name(argv[0]);                       // as parse(argc, argv) names it in the usage line
+    std::reverse(args.begin(), args.end());  // CLI11 takes them last first
+    app.parse(args);
   } catch (const CLI::ParseError& e) {
     // --help and --version print as CLI11 does; a usage error is one line like every other error.
     if (e.get_exit_code() == 0) {
       code = app.exit(e);
     } else if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
-      // CLI11 lists the arguments in reverse and an empty one as nothing: in order, each quoted.
+      // CLI11 lists the arguments in reverse and an empty one as nothing: in order, each quoted, an
+      // unknown option with the nearest ones. After "--" they are sabench's own (recurse).
       const CLI::App* at = &app;
       for (const CLI::App* s : app.get_subcommands()) at = s;
+      std::vector<std::string> options;
+      for (const CLI::Option* o : at->get_options())
+        for (const std::string& l : o->get_lnames()) options.push_back("--" + l);
       std::string args;
-      for (const std::string& s : at->remaining()) args += (args.empty() ? "'" : " '") + s + "'";
+      for (const std::string& s : app.remaining(/*recurse=*/true)) {
+        args += (args.empty() ? "'" : " '") + s + "'";
+        if (s.rfind("--", 0) == 0 && s.size() > 2) args += sa::did_you_mean(s.substr(0, s.find('=')), options);
+      }
       std::fprintf(stderr, "sabench: error: %s: not expected: %s (see --help)\n",
                    at == &app ? "sabench" : at->get_name().c_str(), shown(args.c_str()).c_str());
+      code = sa::kExitUsage;
+    } else if (const auto* m = dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
+      // CLI11's "--out: At Most 1 required but received 2", "--config: 1 required TEXT:FILE missing".
+      const std::string what = m->what(), name = what.substr(0, what.find(':'));
+      const CLI::App* at = &app;
+      for (const CLI::App* s : app.get_subcommands()) at = s;
+      const CLI::Option* o = at->get_option_no_throw(name);
+      std::string msg = what;
+      if (o && o->count() > 1) {
+        std::string given;
+        for (const std::string& r : o->results()) given += (given.empty() ? "'" : ", '") + r + "'";
+        msg = name + " is given " + std::to_string(o->count()) + " times (" + given + "): give it once";
+      } else if (o) {
+        msg = name + ": the value is missing: give one after it";
+      }
+      std::fprintf(stderr, "sabench: error: %s (see --help)\n", shown(msg.c_str()).c_str());
       code = sa::kExitUsage;
     } else {
       std::fprintf(stderr, "sabench: error: %s (see --help)\n", shown(e.what()).c_str());

@@ -150,9 +150,13 @@ void check_top_keys(const Parser& p, const toml::table& t, const std::string& pr
 }  // namespace
 
 std::string value_display(const std::string& t) {
-  if (t.size() >= 2 && (t.front() == '"' || t.front() == '\'') && t.back() == t.front())
-    return t.substr(1, t.size() - 2);
-  return t;
+  if (t.size() < 2 || (t.front() != '"' && t.front() != '\'') || t.back() != t.front()) return t;
+  // A string as its value, its escapes read: runs.csv showed the scene a,b"c as a,b\"c.
+  try {
+    if (const auto v = toml::parse("v = " + t)["v"].value<std::string>()) return *v;
+  } catch (const toml::parse_error&) {
+  }
+  return t.substr(1, t.size() - 2);
 }
 
 namespace {

@@ -70,7 +70,7 @@ SweepFile sweep_file_load(const std::string& path, bool quick = false);
 // file themselves, so sweep_run checks it again around every run. Throws InputError (Config::load).
 std::string sweep_config_digest(const std::string& config);
 
-// A TOML value as the text shown in tables: strings without their quotes.
+// A TOML value as the text shown in tables: a string as its value (no quotes, escapes read).
 std::string value_display(const std::string& toml_text);
 
 }  // namespace sa

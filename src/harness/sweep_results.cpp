@@ -37,9 +37,9 @@ void flatten(const nlohmann::json& j, const std::string& prefix,
 
 std::string cell(const nlohmann::json& v) {
   std::string s = v.is_string() ? v.get<std::string>() : v.is_null() ? "" : v.dump();
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : c == '\n' ? std::string(" ") : std::string(1, c);
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";  // one line a row: a line break is a space
+  for (char c : s) q += c == '"' ? std::string("\"\"") : c == '\n' || c == '\r' ? std::string(" ") : std::string(1, c);
   return q + "\"";
 }
 
