@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -37,12 +39,18 @@ void write_text_atomic(const std::string& path, const std::string& text) {
 std::string read_text(const std::string& path) {
   // What sabench reads back is a file it wrote: a FIFO or a device there would block the read
   // forever (or never end), so it is refused, named as what it is.
-  if (const std::string kind = path_kind(path, /*follow=*/true); kind != "a regular file" && kind != "nothing")
+  const std::string kind = path_kind(path, /*follow=*/true);
+  if (kind == "nothing") return {};
+  if (kind != "a regular file")
     throw InputError("'" + path + "' is " + kind + ": expected a regular file as sabench writes it");
+  // A file that is there but cannot be read (no permission) is no empty one: a sweep file so was
+  // "missing required key 'experiment'".
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
   std::ostringstream ss;
-  ss << in.rdbuf();
+  if (in) ss << in.rdbuf();
+  if (!in || in.bad())
+    throw InputError("cannot read '" + path + "'" + (errno ? std::string(": ") + std::strerror(errno) : std::string()));
   return ss.str();
 }
 

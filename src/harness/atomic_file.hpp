@@ -9,8 +9,9 @@ namespace sa {
 // Throws RuntimeError naming the path when it cannot be written.
 void write_text_atomic(const std::string& path, const std::string& text);
 
-// The whole file, or "" if it does not exist or cannot be read. InputError naming the path when it
-// is something else than a regular file (a FIFO would block the read forever, a device never end).
+// The whole file, or "" if it does not exist. InputError naming the path when it is something else
+// than a regular file (a FIFO would block the read forever, a device never end) or cannot be read
+// (with the system's reason, e.g. no permission).
 std::string read_text(const std::string& path);
 
 }  // namespace sa

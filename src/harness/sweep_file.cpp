@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <functional>
+#include <cmath>
 #include <set>
 #include <sstream>
 
@@ -219,7 +220,11 @@ std::vector<GridAxis> sweep_grid(const Parser& p, const toml::table& root) {
     for (const auto& e : *a) {
       if (e.is_table()) p.fail(&v, "grid." + key, "expected values, got a table");
       const std::string t_e = Parser::text(e);
-      if (!seen.insert(t_e).second) p.fail(&v, "grid." + key, "value " + t_e + " is listed twice");
+      // A number by its value: 1 and 1.0, 0.0 and -0.0 are one run's value (a config key takes both).
+      std::string same = t_e;
+      if (const auto* f = e.as_floating_point(); f && std::abs(**f) < 9007199254740992.0 && std::trunc(**f) == **f)
+        same = std::to_string(static_cast<std::int64_t>(**f));
+      if (!seen.insert(same).second) p.fail(&v, "grid." + key, "value " + t_e + " is listed twice");
       axis.values.push_back(t_e);
     }
     grid.push_back(std::move(axis));

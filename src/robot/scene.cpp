@@ -1,6 +1,8 @@
 #include "robot/scene.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -82,6 +84,11 @@ std::string scene_path(const std::string& name_or_path) {
 
 ModelPtr scene_load(const std::string& name_or_path) {
   const std::string path = scene_path(name_or_path);
+  // A file there that cannot be read: the system's reason (MuJoCo says XML_ERROR_FILE_NOT_FOUND).
+  errno = 0;
+  if (!std::ifstream(path))
+    throw InputError("key 'scene': scene '" + text_cut(path) + "': cannot read" +
+                     (errno ? std::string(": ") + std::strerror(errno) : std::string()));
   char error[1000] = "";
   ModelPtr m(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
   if (!m) {

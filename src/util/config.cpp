@@ -295,10 +295,13 @@ void flatten(const toml::table& t, const std::string& prefix, const std::string&
 }  // namespace
 
 Config Config::load(const std::string& path) {
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("config '" + path + "': cannot open file");
+  // The system's reason where it gave one (no such file, no permission).
+  const auto why = [] { return errno ? std::string(": ") + std::strerror(errno) : std::string(); };
+  if (!in) throw InputError("config '" + path + "': cannot open file" + why());
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError("config '" + path + "': cannot read file");
+  if (in.bad()) throw InputError("config '" + path + "': cannot read file" + why());
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a UTF-8 byte-order mark (editors on Windows)
   toml_refuse_unsafe(text, path);
   toml::table root;
