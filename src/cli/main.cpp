@@ -2,12 +2,15 @@
 // are those of util/error.hpp (0 ok, 1 runtime failure, 2 bad usage or input).
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <new>
 #include <streambuf>
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -102,6 +105,27 @@ int main(int argc, char** argv) try {
   for (int fd = STDIN_FILENO; fd <= STDERR_FILENO; ++fd)
     if (fcntl(fd, F_GETFD) < 0 && errno == EBADF && open("/dev/null", O_RDONLY) != fd) break;
   static StdoutBuf out;
+  // A reader that went away (`sabench grasp ... | head -1`) is a failed write to stdout, as a
+  // closed or full one: exit 1 with the reason, the results kept. SIGPIPE killed the run mid-way
+  // and left its hidden partial directory.
+  std::signal(SIGPIPE, SIG_IGN);
+  // Likewise a file past ulimit -f: the write fails (EFBIG, "File too large"); SIGXFSZ killed the
+  // run, its partial directory left.
+  std::signal(SIGXFSZ, SIG_IGN);
+  // A stack limit too small for sabench's deepest calls (about 96 KiB: rendering) ended in SIGSEGV,
+  // its partial output left behind: the soft limit is raised to the floor where the hard one allows.
+  constexpr rlim_t kStackMin = 256 * 1024;
+  if (rlimit st{}; getrlimit(RLIMIT_STACK, &st) == 0 && st.rlim_cur < kStackMin) {
+    const rlim_t cur = st.rlim_cur;
+    st.rlim_cur = kStackMin;
+    if (st.rlim_max < kStackMin || setrlimit(RLIMIT_STACK, &st) != 0) {
+      std::fprintf(stderr,
+                   "sabench: error: the stack limit is %llu KiB (ulimit -s): expected at least %llu KiB (rendering "
+                   "needs about 100); raise it, e.g. ulimit -s 8192\n",
+                   static_cast<unsigned long long>(cur / 1024), static_cast<unsigned long long>(kStackMin / 1024));
+      return sa::kExitRuntime;
+    }
+  }
   mju_user_error = mujoco_error;
   mju_user_warning = mujoco_warning;
 
@@ -182,6 +206,11 @@ int main(int argc, char** argv) try {
   } catch (const sa::InputError& e) {
     std::fprintf(stderr, "sabench: error: %s\n", shown(e.what()).c_str());
     code = sa::kExitUsage;
+  } catch (const std::bad_alloc&) {  // its what() is "std::bad_alloc"
+    std::fprintf(stderr,
+                 "sabench: error: out of memory: an allocation failed (std::bad_alloc): the job needs more "
+                 "memory than this process may use (the machine's, or a limit such as ulimit -v)\n");
+    code = sa::kExitRuntime;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sabench: error: %s\n", shown(e.what()).c_str());
     code = sa::kExitRuntime;

@@ -57,8 +57,12 @@ struct Slot {
 Slot g_slots[kSlots];
 static_assert(std::atomic<int>::is_always_lock_free);
 
-constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
-constexpr int kNumSignals = 3;
+// SIGINT, SIGTERM, SIGHUP, and others whose default action ends the process (they left the partial
+// directory, without a word); those only while they have that default (a program's own handler of
+// SIGUSR1 or SIGALRM, e.g. Python's, may not end it). SIGPIPE and SIGXFSZ main ignores (a failed write).
+constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU};
+constexpr int kHandledAlways = 3;  // the first three, unless ignored
+constexpr int kNumSignals = sizeof(kSignals) / sizeof(kSignals[0]);
 
 std::mutex g_install_mutex;  // guards g_active and the saved actions (never taken by the handler)
 int g_active = 0;
@@ -166,7 +170,8 @@ int slot_claim(const std::string& tmp, const std::string& shown) {
       // under nohup).
       for (int k = 0; k < kNumSignals; ++k) {
         sigaction(kSignals[k], nullptr, &g_old[k]);
-        g_installed[k] = g_old[k].sa_handler != SIG_IGN;
+        g_installed[k] = k < kHandledAlways ? g_old[k].sa_handler != SIG_IGN
+                                            : (g_old[k].sa_flags & SA_SIGINFO) == 0 && g_old[k].sa_handler == SIG_DFL;
         if (g_installed[k]) sigaction(kSignals[k], &sa, nullptr);
       }
     }
@@ -209,7 +214,19 @@ SignalsBlocked::SignalsBlocked() {
 
 SignalsBlocked::~SignalsBlocked() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
 
-const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP"; }
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    case SIGQUIT: return "SIGQUIT";
+    case SIGUSR1: return "SIGUSR1";
+    case SIGUSR2: return "SIGUSR2";
+    case SIGALRM: return "SIGALRM";
+    case SIGXCPU: return "SIGXCPU";
+    default: return "a signal";
+  }
+}
 
 void output_dir_remove_stale(const std::string& parent, const std::string& name) {
   std::error_code ec;

@@ -11,12 +11,13 @@
 // regular *.csv, *.json and *.png files). Anything else (a file, a symbolic link, a directory with
 // other contents) is refused with InputError before anything is written (output_dir_check).
 //
-// Interrupted: while an OutputDir exists, SIGINT, SIGTERM and SIGHUP (unless ignored) remove its
-// temporary directory ".DIR.partial-PID" (async-signal-safe calls only), print one line, and then
-// take their previous action (by default the process ends by the signal: exit 130 / 143 / 129 in
-// a shell). A signal during commit() waits for the renames to finish (the new results are then
-// complete). Only SIGKILL can leave the hidden siblings behind; the next OutputDir of the same DIR
-// removes them (output_dir_remove_stale).
+// Interrupted: while an OutputDir exists, SIGINT, SIGTERM, SIGHUP and the other signals that end a
+// process by default (SIGQUIT, SIGUSR1, ...; unless ignored) remove its temporary directory
+// ".DIR.partial-PID" (async-signal-safe calls only), print one line, and then take their previous
+// action (by default the process ends by the signal: exit 130 / 143 / 129 in a shell). A signal
+// during commit() waits for the renames to finish; the new results are then complete, and the line
+// says so. Only SIGKILL (or a crash) can leave the hidden siblings behind; the next OutputDir of the
+// same DIR removes them (output_dir_remove_stale).
 #include <signal.h>
 
 #include <string>
@@ -80,12 +81,12 @@ inline constexpr std::size_t kPathMax = 3840, kNameMax = 255, kOutputNameMax = 2
 // the messages, logs and listings that name it).
 void output_path_check(const std::string& path, const std::string& what, bool sibling = true);
 
-// "SIGINT", "SIGTERM" or "SIGHUP" (the signals sabench handles); async-signal-safe.
+// "SIGINT", "SIGTERM", "SIGHUP", ... (the signals an OutputDir handles); async-signal-safe.
 const char* signal_name(int sig);
 
-// Holds SIGINT, SIGTERM and SIGHUP in this thread for its lifetime; one that comes meanwhile acts
-// when it ends. For what must finish once begun: commit's renames, and compare --update's report and
-// its word of the new reference after the swap.
+// Holds SIGINT, SIGTERM, SIGHUP (and the others an OutputDir handles) in this thread for its lifetime; one that comes
+// meanwhile acts when it ends. For what must finish once begun: commit's renames, and compare --update's report and its
+// word of the new reference after the swap.
 class SignalsBlocked {
  public:
   SignalsBlocked();
