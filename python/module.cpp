@@ -27,6 +27,11 @@ pyb::tuple run(const std::string& name, const pyb::dict& config, std::uint64_t s
   view.progress = progress;
   view.trial_lines = progress;  // quiet unless asked: the trial lines are the command line's
   view.on_trial = [&](int, const ExperimentTrial& t) { records.push_back(t.recorder().csv()); };
+  // Ctrl-C (Python's SIGINT handler, and any other it has) acts at the next cycle: the run ends
+  // with KeyboardInterrupt, its partial output removed as a failed run's (it ran on to the end).
+  view.on_cycle = [] {
+    if (PyErr_CheckSignals() != 0) throw pyb::error_already_set();
+  };
   const ExperimentResult r = [&] {
     try {
       return experiment_run(name, s, seed, out_dir, false, view);

@@ -2,6 +2,8 @@
 // Python's, the episode's thread, the action's checks and the seat arbiter.
 #include "seat.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -65,8 +67,29 @@ void Seat::spaces(std::vector<double> obs_lo, std::vector<double> obs_hi, std::v
   act_.assign(act_lo_.size(), 0.0);
 }
 
+// One call at a time: two Python threads stepping one environment raced on the action and one
+// waited for ever.
+class Seat::InUse {
+ public:
+  InUse(Seat& s, const char* call) : s_(s) {
+    if (s_.busy_.exchange(true))
+      throw InputError(std::string(call) +
+                       ": the environment is in use by another thread's call: one call at a time (an environment "
+                       "is not thread-safe; give each thread its own)");
+  }
+  ~InUse() { s_.busy_ = false; }
+  InUse(const InUse&) = delete;
+  InUse& operator=(const InUse&) = delete;
+
+ private:
+  Seat& s_;
+};
+
 pyb::tuple Seat::reset(std::uint64_t seed) {
-  close();
+  const InUse in_use(*this, "reset");
+  forked_check("reset");
+  stop();
+  pid_ = getpid();
   reward_ = 0;
   ended_ = false;
   start(seed);
@@ -87,7 +110,9 @@ pyb::tuple Seat::reset(std::uint64_t seed) {
 }
 
 pyb::tuple Seat::step(const Array& action) {
+  const InUse in_use(*this, "step");
   if (!started_) throw InputError("step: no episode (none was started, or close ended it): call reset first");
+  forked_check("step");
   if (ended_) throw InputError("step: the episode has ended (terminated or truncated): call reset");
   if (action.size() != static_cast<pyb::ssize_t>(act_.size()))
     throw InputError("step: action of " + std::to_string(action.size()) + " numbers: expected " +
@@ -116,9 +141,26 @@ void Seat::advance(bool go) {
   if (ended_) thread_.join();
 }
 
+void Seat::forked_check(const char* call) const {
+  // os.fork copies no thread: the episode's is the parent's, and its lock and condition variable
+  // are copied mid-use (a step waited for ever, a reset too).
+  if (pid_ != 0 && pid_ != getpid())
+    throw InputError(std::string(call) + ": this environment's episode runs in process " + std::to_string(pid_) +
+                     ", not in this one (forked after its reset): make a new environment here");
+}
+
 void Seat::close() {
+  const InUse in_use(*this, "close");
+  stop();
+}
+
+void Seat::stop() {
   started_ = false;  // a step after close has no episode (it waited for ever for the stopped thread)
   if (!thread_.joinable()) return;
+  if (pid_ != getpid()) {  // a forked copy: the thread is the parent's; this copy only lets it go
+    static_cast<void>(new std::thread(std::move(thread_)));  // never joined nor destroyed (it would terminate)
+    return;
+  }
   rv_.abort();
   pyb::gil_scoped_release free;
   thread_.join();

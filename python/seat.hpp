@@ -4,6 +4,7 @@
 // the seat's action is needed (in a command source, an operator or the arbiter) until Python gives
 // it. One side runs at a time, so results are those of a run with the same inputs. A Seat holds
 // the spaces, the observation and the action, the reward of the step, and that thread.
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -95,9 +96,14 @@ class Seat {
 
  private:
   class Copilot;
+  class InUse;
   void advance(bool go);
+  void stop();
+  void forked_check(const char* call) const;
   std::vector<double> obs_lo_, obs_hi_, act_lo_, act_hi_;
   bool started_ = false, ended_ = false;
+  std::atomic<bool> busy_{false};  // a call of reset, step or close is running (InUse)
+  int pid_ = 0;                    // the process whose thread_ runs the episode (os.fork copies none)
   std::thread thread_;
   Rendezvous rv_;
 };

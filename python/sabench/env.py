@@ -86,7 +86,11 @@ class _Env:
         try:
             if action is None:
                 raise TypeError("None")
-            a = np.asarray(action, dtype=np.float64).reshape(-1)
+            raw = np.asarray(action)
+            # A complex value lost its imaginary part (a warning only), a (2, 2) array was read flat.
+            if np.iscomplexobj(raw) or raw.ndim > 1:
+                raise ValueError(f"of {raw.dtype} shape {raw.shape}: expected a flat list or array of real numbers")
+            a = np.asarray(raw, dtype=np.float64).reshape(-1)
         except (TypeError, ValueError) as e:  # numpy's own words would not say which call or what
             raise _sabench.InputError(f"step: action {str(action)[:60]!r} is not {len(self.action_space.low)} numbers "
                              f"({e})") from None

@@ -53,6 +53,7 @@ void run_compare(CompareArgs a) {
     throw InputError("compare: the run '" + a.fresh + "' and the reference '" + a.ref +
                      "' are the same directory: a run matches itself; give the reference root as the second argument");
   // Read under each sweep's lock, as merge reads its inputs: a sweep still writing is refused.
+  const DirLock ref_lock = reference_lock(a.ref, a.update);  // one compare --update at a time
   const std::vector<DirLock> reading = compare_lock(a.fresh), reading_ref = compare_lock(a.ref);
   // The report is written beside its path from the start, and moved into place at the end.
   const std::unique_ptr<OutputFile> report =

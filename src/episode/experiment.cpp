@@ -147,6 +147,7 @@ ExperimentResult experiment_run(const ExperimentDef& def, Settings& s, std::uint
     trial->run([&](const Cycle& c) {
       bar.update(i * cycles + c.k + 1);
       if (i == 0 && video.on()) video.frame(trial->data(), trial->markers());
+      if (view.on_cycle) view.on_cycle();
     });
     bar.update((i + 1) * cycles);
     if (i == 0) video.close();

@@ -50,6 +50,9 @@ struct RunView {
   std::string video;        // FILE.mp4: a video of the (first) episode at 25 frames per simulated second
   // After each trial's files: the trial (its record, in memory), e.g. for the Python package.
   std::function<void(int i, const ExperimentTrial& t)> on_trial = {};
+  // After every control cycle; what it throws ends the run as a failure does (the Python module: a
+  // signal Python handles, KeyboardInterrupt, at once rather than after the run).
+  std::function<void()> on_cycle = {};
 };
 
 // The video of an episode: a frame from the render camera every 1/25 s of simulated time, with

@@ -1,7 +1,13 @@
 #include "harness/compare.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -267,6 +273,21 @@ std::vector<DirLock> compare_lock(const std::string& root) {
   std::vector<DirLock> locks;
   for (const auto& n : sweeps_of(root)) locks.push_back(sweep_dir_lock_input(root + "/" + n, "compare"));
   return locks;
+}
+
+DirLock reference_lock(const std::string& ref, bool update) {
+  const int fd = open(ref.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return {};  // a first reference (or no directory: refused by the checks)
+  if (flock(fd, (update ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0) {
+    const int err = errno;
+    close(fd);
+    if (err == EWOULDBLOCK)
+      throw InputError("compare: the reference '" + ref +
+                       "' is in use: another sabench compare --update is replacing it" +
+                       (update ? std::string(", or a compare reading it") : std::string()) + "; wait for it to end");
+    throw RuntimeError("compare: the reference '" + ref + "': cannot lock: " + std::strerror(err));
+  }
+  return DirLock(fd);
 }
 
 Comparison reference_compare(const std::string& fresh, const std::string& ref, const CompareOptions& o) {

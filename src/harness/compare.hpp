@@ -46,6 +46,10 @@ struct Comparison {
 // A shared lock on each sweep directory of root, held while compare reads it: InputError naming the
 // directory if a sweep or merge is writing into it (a sweep in progress is no result to compare).
 [[nodiscard]] std::vector<DirLock> compare_lock(const std::string& root);
+// A lock on the reference root itself, exclusive for compare --update (update), else shared:
+// InputError naming it while another compare --update replaces it (two at once: the last won, or the
+// other failed with "cannot copy ...: No such file or directory"). Empty when ref does not exist.
+[[nodiscard]] DirLock reference_lock(const std::string& ref, bool update);
 
 // Compares the sweeps of the reproduce root `fresh` with those of the reference root `ref`.
 Comparison reference_compare(const std::string& fresh, const std::string& ref, const CompareOptions& o = {});

@@ -20,6 +20,7 @@
 #include "harness/sweep_plan.hpp"
 #include "harness/sweep_results.hpp"
 #include "util/error.hpp"
+#include "util/output_dir.hpp"
 
 namespace sa {
 
@@ -262,6 +263,9 @@ bool run_one(SweepPool& w, const RunSpec& r) {
     std::lock_guard<std::mutex> lock(w.mu);
     w.active.erase(pid);
   }
+  // A child killed (SIGKILL, a crash) left its hidden partial directory: gone now, not at the next
+  // resume (its old results put back if it died between its two renames).
+  if (e.signal) output_dir_remove_stale(w.o.out + "/runs", r.id);
   if (e.code != 0 && g_signal) {  // stopped by us: the run never happened
     run_discard(w.o.out, r, pid);
     ++w.discarded;

@@ -57,11 +57,12 @@ struct Slot {
 Slot g_slots[kSlots];
 static_assert(std::atomic<int>::is_always_lock_free);
 
-// SIGINT, SIGTERM, SIGHUP, and others whose default action ends the process (they left the partial
-// directory, without a word); those only while they have that default (a program's own handler of
-// SIGUSR1 or SIGALRM, e.g. Python's, may not end it). SIGPIPE and SIGXFSZ main ignores (a failed write).
+// SIGINT, SIGTERM, SIGHUP, and the others whose default action ends the process (SIGQUIT, SIGUSR1
+// ...: they left the partial directory, without a word); each only while it has that default. An
+// ignored signal stays ignored (SIGINT of a background job in a script, SIGHUP under nohup), and a
+// program's own handler stays its own: Python's SIGINT raises KeyboardInterrupt and the run goes on,
+// so removing its directory under it made the run fail writing. SIGPIPE and SIGXFSZ main ignores.
 constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU};
-constexpr int kHandledAlways = 3;  // the first three, unless ignored
 constexpr int kNumSignals = sizeof(kSignals) / sizeof(kSignals[0]);
 
 std::mutex g_install_mutex;  // guards g_active and the saved actions (never taken by the handler)
@@ -166,12 +167,10 @@ int slot_claim(const std::string& tmp, const std::string& shown) {
       sa.sa_handler = on_signal;
       sigemptyset(&sa.sa_mask);
       for (int sig : kSignals) sigaddset(&sa.sa_mask, sig);
-      // An ignored signal stays ignored (e.g. SIGINT of a background job in a script, SIGHUP
-      // under nohup).
+      // Only at the default action (above, kSignals).
       for (int k = 0; k < kNumSignals; ++k) {
         sigaction(kSignals[k], nullptr, &g_old[k]);
-        g_installed[k] = k < kHandledAlways ? g_old[k].sa_handler != SIG_IGN
-                                            : (g_old[k].sa_flags & SA_SIGINFO) == 0 && g_old[k].sa_handler == SIG_DFL;
+        g_installed[k] = (g_old[k].sa_flags & SA_SIGINFO) == 0 && g_old[k].sa_handler == SIG_DFL;
         if (g_installed[k]) sigaction(kSignals[k], &sa, nullptr);
       }
     }
