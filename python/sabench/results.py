@@ -1,7 +1,10 @@
 """sabench.load: a sweep's results (docs/sweeps.md "Output")."""
+import csv
+import io
 import json
 import pathlib
 
+from ._sabench import InputError
 from ._table import table
 
 
@@ -35,7 +38,21 @@ class Sweep:
 
 
 def _csv(p):
-    return table(p.read_text()) if p.is_file() else None
+    """The table in p, or None. A table cut off (a row short of the header's cells, a quoted cell
+    not closed) is an InputError naming it: pandas filled the row with NaN, or said only
+    "Error tokenizing data"."""
+    if not p.is_file():
+        return None
+    text = p.read_text()
+    try:
+        rows = list(csv.reader(io.StringIO(text), strict=True))
+    except csv.Error as e:
+        raise InputError(f"{p}: not a whole table ({e}): cut off, or not what sabench writes") from None
+    for n, r in enumerate(rows[1:], 2):
+        if r and len(r) != len(rows[0]):
+            raise InputError(f"{p}: row {n} has {len(r)} of the header's {len(rows[0])} cells: cut off, or not "
+                             "what sabench writes")
+    return table(text)
 
 
 def _json(p):
