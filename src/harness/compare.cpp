@@ -247,21 +247,24 @@ std::string Comparison::markdown() const {
       "timings within the band |\n|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (const auto& s : sweeps) {
-    std::snprintf(line, sizeof(line), "| %s | %s | %d / %d%s | %d | %d | %d | %d of %d | %d of %d |\n", s.sweep.c_str(),
-                  s.status.c_str(), s.runs_new, s.runs_ref, s.runs_missing ? " (missing some)" : "", s.values_equal,
-                  s.values_within, s.values_differ, s.digests_equal, s.digests_equal + s.digests_differ,
-                  s.timings_in_band, s.timings_in_band + s.timings_out);
-    out += line;
+    // The sweep's folder name as a cell: a '|' in it split the row, a control character shown escaped.
+    std::string name;
+    for (const char ch : text_cut(s.sweep, 255)) name += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    std::snprintf(line, sizeof(line), " | %s | %d / %d%s | %d | %d | %d | %d of %d | %d of %d |\n", s.status.c_str(),
+                  s.runs_new, s.runs_ref, s.runs_missing ? " (missing some)" : "", s.values_equal, s.values_within,
+                  s.values_differ, s.digests_equal, s.digests_equal + s.digests_differ, s.timings_in_band,
+                  s.timings_in_band + s.timings_out);
+    out += "| " + name + line;
   }
   for (const auto& s : sweeps) {
     if (s.timings_skipped)
-      out += "- " + s.sweep + ": " + std::to_string(s.timings_skipped) +
+      out += "- " + text_cut(s.sweep, 255) + ": " + std::to_string(s.timings_skipped) +
              " timing medians not compared (no positive number on one side: NaN, empty or 0)\n";
     for (std::size_t i = 0; i < s.missing.size() && i < 10; ++i)
-      out += "- " + s.sweep + ": missing: " + s.missing[i] + "\n";
+      out += "- " + text_cut(s.sweep, 255) + ": missing: " + s.missing[i] + "\n";
     if (s.missing.size() > 10)
-      out += "- " + s.sweep + ": missing: " + std::to_string(s.missing.size() - 10) + " more\n";
-    for (const auto& d : s.differences) out += "- " + s.sweep + ": " + d + "\n";
+      out += "- " + text_cut(s.sweep, 255) + ": missing: " + std::to_string(s.missing.size() - 10) + " more\n";
+    for (const auto& d : s.differences) out += "- " + text_cut(s.sweep, 255) + ": " + d + "\n";
   }
   out += matches()
              ? "\n**Verdict: the results match the reference** (values equal or within tolerance, nothing missing).\n"
