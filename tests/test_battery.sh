@@ -910,7 +910,7 @@ for sig in TERM INT HUP; do
     what="SIG$sig at $pct% of ${ms} ms: exit $rc"
     left=$(find "$tmp" -maxdepth 1 -name '.R18.*' -o -maxdepth 1 -name '.rep18.md.*')
     if [ "$(stat -c %i "$tmp/R18")" = "$ino" ]; then
-      if [ -e "$tmp/rep18.md" ] || [ $rc -eq 0 ] || { [ -s "$tmp/u18.err" ] && ! grep -qF "the reference '$tmp/R18' is as it was" "$tmp/u18.err"; }; then
+      if [ -e "$tmp/rep18.md" ] || [ $rc -eq 0 ] || grep -qF "was complete" "$tmp/u18.err" || grep -qF "is now the reference" "$tmp/u18.out"; then
         fail "$what, the reference as it was, but: report $(ls "$tmp/rep18.md" 2>/dev/null), $(cat "$tmp/u18.err")"
         continue
       fi
@@ -934,5 +934,162 @@ holds 1 "$w" g18 "sabench: error: cannot write to standard output: Bad file desc
 holds 1 "$w" s18 "sabench: error: cannot write to standard output: Bad file descriptor" -- bash -c 'exec "$@" >&-' - "${spray[@]}" --out "$w/s18"
 [ -s "$w/s18/metrics.json" ] || fail "spray >&-: the results are gone"
 holds 1 "$w" g18 "sabench: error: cannot write to standard output: No space left on device" -- bash -c 'exec "$@" >/dev/full' - "$sabench" grasp "${g18[@]}" --out "$w/g18"
+
+# The command line as a new user types it: `help`, an option twice (CLI11's "At Most 1 required but
+# received 2"), an empty value ("1 required TEXT:FILE:FILE:FILE missing"), arguments after "--"
+# (listed as nothing), an option mistyped (no suggestion), no subcommand ("A subcommand is required").
+holds 0 "$w" "" -- "$sabench" help spray
+grep -q "Usage: .*spray \[OPTIONS\]" "$tmp/stdout" || fail "sabench help spray: $(head -n 3 "$tmp/stdout")"
+holds 2 "$w" "" "'nope' is not a subcommand" -- "$sabench" help nope
+holds 2 "$w" "" "--out is given 2 times ('$w/a18', '$w/b18'): give it once" -- "${spray[@]}" --out "$w/a18" --out "$w/b18"
+holds 2 "$w" "" "--config: the value is missing: give one after it" -- "${spray[@]}" --check --config=
+holds 2 "$w" "" "spray: not expected: 'extra'" -- "${spray[@]}" --check -- extra
+holds 2 "$w" "" "spray: not expected: '--checkk' (did you mean --check?)" -- "${spray[@]}" --checkk
+holds 2 "$w" "" "expected a subcommand, one of compare, config" -- "$sabench"
+# A string grid value with a comma, a quote and a tab: runs.csv holds the value itself (it showed the
+# TOML escapes, a,b\"c); a number listed twice by another spelling is refused (two identical runs).
+mkdir -p "$tmp/sc 18,\"q" && cp "$scenes"/*.xml "$tmp/sc 18,\"q/"
+/usr/bin/python3 - "$tmp/sc 18,\"q/spray.xml" "$tmp/esc18.toml" <<'PY'
+import sys
+scene = sys.argv[1].replace("\\", "\\\\").replace('"', '\\"')
+open(sys.argv[2], "w").write('experiment = "spray"\n[base]\n"render.enabled" = false\n"operator.points" = 20\n'
+                             '"operator.rows" = 1\n"run.approach_cycles" = 5\n[grid]\nscene = ["%s"]\n'
+                             '"render.camera" = ["a,b\\"c\\td"]\n' % scene)
+PY
+holds 0 "$w" esc18 -- "$sabench" sweep "$tmp/esc18.toml" --out "$w/esc18" --quiet
+cases=$((cases + 1))
+if ! /usr/bin/python3 - "$w/esc18/runs.csv" "$tmp/sc 18,\"q/spray.xml" <<'PY'
+import csv, sys
+r = list(csv.DictReader(open(sys.argv[1], newline="", encoding="utf-8")))
+assert [(x["scene"], x["render.camera"]) for x in r] == [(sys.argv[2], 'a,b"c\td')], r[0]["scene"]
+PY
+then fail "runs.csv does not hold the grid's string values as given"; else echo "ok: runs.csv holds a scene path a,b\"c and a camera name with a tab as they are"; fi
+for twice in '[1, 1.0]' '[0.0, -0.0]'; do
+  sed "s/^mode = .*/\"modulation.beta_0\" = $twice/" "$tiny" >"$tmp/twice18.toml"
+  holds 2 "$w" "" "key 'grid.modulation.beta_0': value" "is listed twice" -- "$sabench" sweep "$tmp/twice18.toml" --out "$w/x"
+done
+# compare's table: a '|' in a sweep's folder name split the row of the report.
+rm -rf "$tmp/FP18" "$tmp/RP18" && mkdir "$tmp/FP18" && cp -r "$tmp/sw" "$tmp/FP18/a|b"
+"$sabench" compare "$tmp/FP18" "$tmp/RP18" --update >/dev/null 2>&1 || fail "compare --update of FP18"
+holds 0 "$w" "" -- "$sabench" compare "$tmp/FP18" "$tmp/RP18"
+grep -qF '| a\|b | compared |' "$tmp/stdout" || fail "a '|' in a sweep's name: $(grep compared "$tmp/stdout")"
+# A file there that cannot be read (no permission; as another user, root reads everything): named
+# with the system's reason. A sweep file was "missing required key 'experiment'" (read as empty), a
+# config "cannot open file", a scene MuJoCo's XML_ERROR_FILE_NOT_FOUND.
+if command -v setpriv >/dev/null && [ "$(id -u)" = 0 ]; then
+  nobody=(setpriv --reuid=65534 --regid=65534 --clear-groups)
+  mkdir -p "$tmp/np18" && chmod 755 "$tmp" && cp "$tiny" "$tmp/np18/t.toml" && printf '[task]\npsi = 0.3\n' >"$tmp/np18/c.toml" &&
+    cp "$scenes"/*.xml "$tmp/np18/" && chmod 000 "$tmp/np18/t.toml" "$tmp/np18/c.toml" "$tmp/np18/spray.xml"
+  holds 2 "$w" "" "cannot read '$tmp/np18/t.toml': Permission denied" -- "${nobody[@]}" "$sabench" sweep "$tmp/np18/t.toml" --out "$tmp/np18/x"
+  holds 2 "$w" "" "config '$tmp/np18/c.toml': cannot open file: Permission denied" -- "${nobody[@]}" "$sabench" spray --check --config "$tmp/np18/c.toml"
+  holds 2 "$w" "" "key 'scene': scene '$tmp/np18/spray.xml': cannot read: Permission denied" -- \
+    "${nobody[@]}" "$sabench" spray --check --set "scene=$tmp/np18/spray.xml"
+else
+  echo "skip: no setpriv, or not root"
+fi
+# A reader gone (| head) and a file past ulimit -f: a failed write with its reason, exit 1, the
+# results kept; SIGPIPE and SIGXFSZ killed the run mid-way and left its hidden partial directory.
+g18b=(--set task.objects=1 --trials 2 --set render.enabled=false --set run.time_limit=2 --quiet)
+holds 1 "$w" g18p "cannot write to standard output: Broken pipe" -- bash -c '"$@" | head -c 1 >/dev/null; exit "${PIPESTATUS[0]}"' - "$sabench" grasp "${g18b[@]}" --out "$w/g18p"
+[ -s "$w/g18p/trial_2.csv" ] || fail "grasp | head: the second trial's results are missing"
+holds 1 "$w" "" "cannot write '$w/g18f/trial_1.csv': File too large" -- bash -c 'ulimit -f 4; exec "$@"' - "$sabench" grasp "${g18b[@]}" --out "$w/g18f"
+# The other signals whose default ends the process: the partial directory removed, one line (it
+# stayed, without a word).
+for sig in QUIT USR1; do
+  before=$(snap "$w")
+  env --default-signal="$sig" "$sabench" spray --set render.enabled=false --out "$w/res" >/dev/null 2>"$tmp/sig18.err" &
+  pid=$!
+  for _ in $(seq 600); do exists "$w/.res.partial-*" && break; sleep 0.1; done
+  sleep 0.3  # past output_writable_check's own hidden directory: the run's
+  kill -"$sig" $pid
+  wait $pid
+  rc=$?
+  stopped $rc $((128 + $(kill -l "$sig"))) "$tmp/sig18.err" "sabench: interrupted by SIG$sig: the partial results were removed, --out '$w/res' is as it was" \
+    "SIG$sig during a run: partial directory removed, the old result as it was"
+done
+# Memory and stack limits: std::bad_alloc said as such (it was "std::bad_alloc"); a stack limit
+# too small was SIGSEGV: raised where the hard limit allows, else refused before anything runs.
+# (Not under ASan: its shadow memory and its deeper frames need more of both.)
+if [ -z "${ASAN_OPTIONS:-}" ]; then
+  holds 1 "$w" "" "out of memory: an allocation failed (std::bad_alloc)" -- \
+    bash -c 'ulimit -v 400000; exec "$@"' - "$sabench" spray --check --set operator.points=10000000 --set render.enabled=false
+  holds 1 "$w" "" "the stack limit is 64 KiB (ulimit -s): expected at least 256 KiB" -- bash -c 'ulimit -s 64; exec "$@"' - "${spray[@]}" --out "$w/st18"
+  holds 0 "$w" st18 -- bash -c 'ulimit -S -s 64; exec "$@"' - "$sabench" spray --set operator.points=20 --set operator.rows=1 \
+    --set run.approach_cycles=5 --out "$w/st18"  # rendering: the deepest calls
+fi
+# One compare --update at a time, and none while a compare reads the reference (two at once: the
+# last won, or the other failed with "cannot copy ...: No such file or directory").
+holds 2 "$R" "" "compare: the reference '$R' is in use: another sabench compare --update is replacing it, or a compare reading it" -- \
+  flock -s "$R" "$sabench" compare "$tmp/F" "$R" --update
+holds 2 "$R" "" "compare: the reference '$R' is in use: another sabench compare --update is replacing it; wait" -- \
+  flock -x "$R" "$sabench" compare "$tmp/F" "$R"
+# A sweep's child killed (SIGKILL): the run failed, and its hidden partial directory is gone at once.
+rm -rf "$tmp/k18"
+"$sabench" sweep "$tmp/long.toml" --jobs 1 --out "$tmp/k18" >/dev/null 2>"$tmp/k18.err" &
+pid=$!
+child=
+for _ in $(seq 600); do
+  child=$(pgrep -P $pid | head -n 1)
+  [ -n "$child" ] && exists "$tmp/k18/runs/.0000.partial-*" && break
+  sleep 0.1
+done
+kill -KILL "$child"
+wait $pid
+rc=$?
+cases=$((cases + 1))
+if [ $rc -ne 1 ] || ! grep -qF "run 0000 failed: killed by signal 9" "$tmp/k18.err" || exists "$tmp/k18/runs/.*partial-*"; then
+  fail "a sweep's child killed: exit $rc, $(cat "$tmp/k18.err"), left $(ls -a "$tmp/k18/runs")"
+else echo "ok: [1] a sweep's child killed by SIGKILL: the run failed, no hidden partial directory left"; fi
+# Python: two threads in one environment (one step waited for ever), a step in a child forked after
+# reset (for ever), a complex or 2-D action (read as its real part, flat), Ctrl-C in sabench.run (the
+# job ran on with its partial directory removed and failed writing), a runs.csv cut off (loaded with NaN).
+if [ -d "$pymod/sabench" ]; then
+  pyrun() {  # pyrun FILE: the script under the module, its InputError as one line, exit 2
+    # shellcheck disable=SC2086
+    env PYTHONPATH="$pymod" ${SABENCH_TEST_PYTHON_ENV:-} timeout 120 /usr/bin/python3 "$1"
+  }
+  cat >"$tmp/thr18.py" <<PY
+import sys, threading, sabench
+e = sabench.$g17
+e.reset(seed=1)
+err = []
+def steps():
+    try:
+        for _ in range(30): e.step([0.1, 0, 0, 0])
+    except sabench.InputError as x: err.append(str(x))
+ts = [threading.Thread(target=steps) for _ in range(4)]
+[t.start() for t in ts]; [t.join() for t in ts]
+sys.exit(f"InputError: {next((x for x in err if 'in use' in x), err[0])}" if err else 0)
+PY
+  holds 1 "$w" "" "InputError: step: the environment is in use by another thread's call: one call at a time" -- pyrun "$tmp/thr18.py"
+  cat >"$tmp/fork18.py" <<PY
+import os, sys, sabench
+e = sabench.$g17
+e.reset(seed=1)
+pid = os.fork()
+if pid == 0:
+    try: e.step([0, 0, 0, 0])
+    except sabench.InputError as x: print(f"InputError: {x}", file=sys.stderr); os._exit(1)
+    os._exit(0)
+sys.exit(os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1]))
+PY
+  holds 1 "$w" "" "InputError: step: this environment's episode runs in process" "make a new environment here" -- pyrun "$tmp/fork18.py"
+  holds 1 "$w" "" "InputError: step: action" "of complex128 shape (4,): expected a flat list or array of real numbers" -- py "$g17.step([1j, 0, 0, 0])"
+  cat >"$tmp/int18.py" <<PY
+import os, subprocess, sys, time, sabench
+# From another process, as a terminal's Ctrl-C: a Python thread would wait for the GIL the run holds.
+subprocess.Popen(["sh", "-c", f"sleep 1.5; kill -INT {os.getpid()}"])
+sent = time.time() + 1.5
+try:
+    sabench.run("spray", {"operator.points": 3000, "operator.rows": 4, "render.enabled": False}, out="$w/py18")
+except KeyboardInterrupt:
+    late = time.time() - sent
+    sys.exit(0 if late < 3 else f"KeyboardInterrupt {late:.1f} s after the signal")
+sys.exit("the run was not interrupted")
+PY
+  holds 0 "$w" "" -- pyrun "$tmp/int18.py"
+  rm -rf "$tmp/cut18" && cp -r "$tmp/sw" "$tmp/cut18" && head -c -200 "$tmp/sw/runs.csv" >"$tmp/cut18/runs.csv"
+  holds 1 "$w" "" "InputError: $tmp/cut18/runs.csv: row 3 has" "of the header's" "cells: cut off" -- py "load('$tmp/cut18')"
+fi
 
 finish test_battery

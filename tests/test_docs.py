@@ -347,7 +347,7 @@ class Checker:
         if base.startswith("sabench-"):
             return self.t.help.get((base, None))
         if base == "sabench":
-            if sub is None:
+            if sub is None or sub == "help":  # `sabench help [SUBCOMMAND]` is --help
                 return self.t.help[("sabench", None)]
             subs = sub.split("|")
             if all(("sabench", s) in self.t.help for s in subs):
