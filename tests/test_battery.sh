@@ -1075,6 +1075,8 @@ sys.exit(os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1]))
 PY
   holds 1 "$w" "" "InputError: step: this environment's episode runs in process" "make a new environment here" -- pyrun "$tmp/fork18.py"
   holds 1 "$w" "" "InputError: step: action" "of complex128 shape (4,): expected a flat list or array of real numbers" -- py "$g17.step([1j, 0, 0, 0])"
+  late18=3  # the whole run takes 6.5 s: a KeyboardInterrupt only after it is 5 s late (ASan: 10 times slower)
+  [ -n "${ASAN_OPTIONS:-}" ] && late18=20
   cat >"$tmp/int18.py" <<PY
 import os, subprocess, sys, time, sabench
 # From another process, as a terminal's Ctrl-C: a Python thread would wait for the GIL the run holds.
@@ -1084,7 +1086,7 @@ try:
     sabench.run("spray", {"operator.points": 3000, "operator.rows": 4, "render.enabled": False}, out="$w/py18")
 except KeyboardInterrupt:
     late = time.time() - sent
-    sys.exit(0 if late < 3 else f"KeyboardInterrupt {late:.1f} s after the signal")
+    sys.exit(0 if late < $late18 else f"KeyboardInterrupt {late:.1f} s after the signal")
 sys.exit("the run was not interrupted")
 PY
   holds 0 "$w" "" -- pyrun "$tmp/int18.py"
