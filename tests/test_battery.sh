@@ -198,14 +198,16 @@ holds 2 "$w" "" "sweep file '$w/fifo': is a FIFO, not a file" -- timeout 20 "$sa
 holds 2 "$w" "" "--config: '$w/fifo' is a FIFO: expected a regular file" -- timeout 20 "${spray[@]}" --config "$w/fifo" --out "$w/x"
 holds 2 "$w" "" "--log: '$w/fifo' is a FIFO: expected a regular file" -- timeout 20 "$sabench" grasp --log "$w/fifo" --out "$w/x"
 
-# hup_after PID CONDITION...: once CONDITION holds (at most 60 s), SIGHUP to PID; its exit status.
-hup_after() {
-  local pid=$1
-  shift
-  for _ in $(seq 600); do "$@" && break; sleep 0.1; done
-  kill -HUP "$pid"
+# signal_after SIG SECONDS PID CONDITION...: once CONDITION holds (at most SECONDS), SIG to PID; its
+# exit status. hup_after PID CONDITION...: SIGHUP within a minute.
+signal_after() {
+  local sig=$1 tries=$(($2 * 100)) pid=$3
+  shift 3
+  for _ in $(seq "$tries"); do "$@" && break; sleep 0.01; done
+  kill "-$sig" "$pid"
   wait "$pid"
 }
+hup_after() { signal_after HUP 60 "$@"; }
 exists() { [ -n "$(compgen -G "$1")" ]; }
 # stopped RC WANT ERRFILE MESSAGE WHAT: a run stopped by a signal exited WANT with MESSAGE in
 # ERRFILE, and left $w as it was ($before).
@@ -451,11 +453,8 @@ holds 0 "$w" "" -- "$sabench" sweep "$tmp/sw_edit.toml" --out "$tmp/sw_edit" --q
 # the end, and the resume was refused as "not empty". The resume is stopped once it is past that check.
 before=$(snap "$w")
 "$sabench" reproduce --quick --jobs 1 --no-figures --out "$tmp/rp_int" >/dev/null 2>"$tmp/rp_int.err" &
-pid=$!
 # Past the check pass of every sweep (a minute and more under the sanitizers), into the first runs.
-for _ in $(seq 6000); do [ -e "$tmp/rp_int/fig6/runs/0000.json" ] && break; sleep 0.1; done
-kill -HUP $pid
-wait $pid
+signal_after HUP 600 $! exists "$tmp/rp_int/fig6/runs/0000.json"
 stopped $? 129 "$tmp/rp_int.err" "sabench: reproduce interrupted; resume with: sabench reproduce --quick --out $tmp/rp_int" \
   "SIGHUP during a reproduce: its root is an earlier reproduce's"
 json "$tmp/rp_int/reproduce.json" 'm["finished"] is False and m["command"] == "sabench reproduce --quick"'
@@ -865,10 +864,7 @@ rm -rf "$tmp/sw17m" && cp -r "$tmp/sw" "$tmp/sw17m" && mkdir "$tmp/sw17m/runs/00
 (cd "$tmp/sw17m/runs/0001/many" && seq 20000 | xargs touch)
 before=$(snap "$w")
 env --default-signal=TERM "$sabench" merge "$tmp/sw17m" --out "$w/m17" >/dev/null 2>"$tmp/m17.err" &
-pid=$!
-for _ in $(seq 3000); do [ -e "$w/m17/runs/0000.json" ] && break; sleep 0.01; done
-kill -TERM $pid
-wait $pid
+signal_after TERM 30 $! exists "$w/m17/runs/0000.json"
 stopped $? 143 "$tmp/m17.err" "sabench: interrupted by SIGTERM: the merge stopped between two runs; --out '$w/m17' was new and is removed" \
   "SIGTERM during a merge: no half-merged directory"
 # Python: a step after close waited for ever; an action, a seat, an out or an arbiter function of the

@@ -45,11 +45,11 @@ void mujoco_warning(const char* msg) { std::fprintf(stderr, "sabench: MuJoCo war
 // std::cout's buffer: fd 1 in blocks (lines on a terminal), keeping the reason (errno) of the first
 // write that failed. std::cout keeps only that one failed: a trial line flushed mid-run under
 // `>&-` or `> /dev/full` lost its "Bad file descriptor" by the time main said so.
-class StdoutBuf : public std::streambuf {
+class StdoutBuf final : public std::streambuf {
  public:
   StdoutBuf() : old_(std::cout.rdbuf(this)), lines_(isatty(STDOUT_FILENO) == 1) { setp(buf_, buf_ + sizeof(buf_)); }
   ~StdoutBuf() override {
-    sync();
+    drain();
     std::cout.rdbuf(old_);  // exit's flush of std::cout comes after this object
   }
   StdoutBuf(const StdoutBuf&) = delete;
@@ -70,7 +70,11 @@ class StdoutBuf : public std::streambuf {
     if (lines_ && std::memchr(s, '\n', static_cast<std::size_t>(put)) && sync() != 0) return 0;
     return put;
   }
-  int sync() override {
+  int sync() override { return drain(); }
+
+ private:
+  // Writes what the buffer holds (not virtual: the destructor calls it).
+  int drain() {
     const char* p = pbase();
     auto n = static_cast<std::size_t>(pptr() - pbase());
     setp(buf_, buf_ + sizeof(buf_));
@@ -88,7 +92,6 @@ class StdoutBuf : public std::streambuf {
     return failed_ ? -1 : 0;
   }
 
- private:
   char buf_[4096];
   std::streambuf* old_;
   bool lines_, failed_ = false;
@@ -102,8 +105,14 @@ int main(int argc, char** argv) try {
   // A standard stream closed by the caller (`>&-`) keeps its number, open for reading only (a write
   // to it fails, EBADF, as it would closed): else the first file sabench opens would get it, and
   // what it prints would go into the results.
-  for (int fd = STDIN_FILENO; fd <= STDERR_FILENO; ++fd)
-    if (fcntl(fd, F_GETFD) < 0 && errno == EBADF && open("/dev/null", O_RDONLY) != fd) break;
+  for (int fd = STDIN_FILENO; fd <= STDERR_FILENO; ++fd) {
+    if (fcntl(fd, F_GETFD) >= 0 || errno != EBADF) continue;
+    const int got = open("/dev/null", O_RDONLY);  // the lowest free number: fd, kept open for good
+    if (got != fd) {
+      if (got >= 0) close(got);
+      break;
+    }
+  }
   static StdoutBuf out;
   // A reader that went away (`sabench grasp ... | head -1`) is a failed write to stdout, as a
   // closed or full one: exit 1 with the reason, the results kept. SIGPIPE killed the run mid-way
