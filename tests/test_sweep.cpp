@@ -139,6 +139,15 @@ TEST(SweepFile, ErrorsNameFileLineAndKey) {
   EXPECT_NE(e.find("either seeds"), std::string::npos) << e;
   e = load_error("experiment = \"spray\"\nseeds = [1, 1]\n");
   EXPECT_NE(e.find("listed twice"), std::string::npos) << e;
+  // A seed in the list has the bound of `seed`: 2^53 passes, 2^53 + 1 and 2^63 - 1 do not.
+  EXPECT_EQ(load_error("experiment = \"spray\"\nseeds = [9007199254740992]\n"), "");
+  for (const char* big : {"9007199254740993", "9223372036854775807"}) {
+    e = load_error(std::string("experiment = \"spray\"\nseeds = [1, ") + big + "]\n");
+    EXPECT_NE(
+        e.find("key 'seeds': expected integers from 0 to 9007199254740992 (2^53, as seed), got " + std::string(big)),
+        std::string::npos)
+        << e;
+  }
   e = load_error("experiment = \"grasp\"\ntrials = 5\n");  // the old name, refused with the new one
   EXPECT_NE(e.find(":2: key 'trials': renamed: the trials of a run are the config key run.trials"), std::string::npos)
       << e;

@@ -189,8 +189,9 @@ std::vector<std::uint64_t> sweep_seeds(const Parser& p, const toml::table& root)
       p.fail(n, "seeds", "expected a non-empty list of non-negative integers, e.g. seeds = [1, 2, 3]");
     std::set<std::uint64_t> seen;
     for (const auto& e : *a) {
-      if (!e.is_integer() || **e.as_integer() < 0)
-        p.fail(n, "seeds", "expected non-negative integers, got " + Parser::text(e));
+      // The bound of `seed` (2^53: a seed read back as a double, by JSON or pandas, stays itself).
+      if (!e.is_integer() || **e.as_integer() < 0 || **e.as_integer() > (std::int64_t(1) << 53))
+        p.fail(n, "seeds", "expected integers from 0 to 9007199254740992 (2^53, as seed), got " + Parser::text(e));
       const auto v = static_cast<std::uint64_t>(**e.as_integer());
       if (!seen.insert(v).second) p.fail(n, "seeds", "seed " + std::to_string(v) + " is listed twice");
       seeds.push_back(v);
