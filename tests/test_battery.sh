@@ -449,6 +449,19 @@ fi
 sed -i 's/points = 40/points = 20/' "$tmp/cfg_edit.toml"
 holds 0 "$w" "" -- "$sabench" sweep "$tmp/sw_edit.toml" --out "$tmp/sw_edit" --quiet
 [ "$(grep -c '^000[0-3],ok,' "$tmp/sw_edit/runs.csv")" -eq 4 ] || fail "the resumed sweep: $(cat "$tmp/sw_edit/runs.csv" | cut -c1-40)"
+# A scene file edited between two sessions of a sweep: the resume mixed runs of two scenes. A
+# comment compiles to the same model and resumes.
+rm -rf "$tmp/scn" && mkdir "$tmp/scn" && cp "$scenes"/*.xml "$tmp/scn/"
+printf 'experiment = "spray"\nrepetitions = 2\njobs = 1\n[base]\nscene = "%s"\n"operator.points" = 20\n"operator.rows" = 1\n"run.approach_cycles" = 5\n"render.enabled" = false\n' \
+  "$tmp/scn/spray.xml" >"$tmp/sw_scene.toml"
+"$sabench" sweep "$tmp/sw_scene.toml" --out "$tmp/sw_scene" --quiet >/dev/null 2>&1 || fail "the scene sweep failed"
+rm -rf "$tmp/sw_scene/runs/0001" "$tmp/sw_scene/runs/0001.json"
+echo '<!-- a comment -->' >>"$tmp/scn/spray.xml"
+holds 0 "$w" "" -- "$sabench" sweep "$tmp/sw_scene.toml" --out "$tmp/sw_scene" --quiet
+rm -rf "$tmp/sw_scene/runs/0001" "$tmp/sw_scene/runs/0001.json"
+sed -i 's/name="pedestal" type="cylinder" size="0.12 0.245" pos="0 0 0.245"/name="pedestal" type="cylinder" size="0.12 0.245" pos="0.01 0 0.245"/' "$tmp/scn/spray.xml"
+holds 2 "$tmp/sw_scene" "" "holds runs of another scene: '$tmp/sw_scene/runs/0000.json' ran scene '$tmp/scn/spray.xml'" -- \
+  "$sabench" sweep "$tmp/sw_scene.toml" --out "$tmp/sw_scene" --quiet
 # An interrupted reproduce is resumed by the command it prints: its root had no reproduce.json until
 # the end, and the resume was refused as "not empty". The resume is stopped once it is past that check.
 before=$(snap "$w")

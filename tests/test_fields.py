@@ -179,15 +179,15 @@ def main(sabench):
         cols = header(f"{tmp}/sweep/runs.csv")
         timing = header(f"{tmp}/sweep/runs_timing.csv")
         for c in cols:
-            if c.startswith("sabench.") or c in ("schema_version", "config"):
-                fail(f"runs.csv has the column '{c}': the run's identity and config are no metrics")
+            if c.startswith(("sabench.", "inputs.")) or c in ("schema_version", "config"):
+                fail(f"runs.csv has the column '{c}': the run's identity, inputs and config are no metrics")
         if cols[:2] != ["run", "status"] or cols[-1] != "error" or "seed" not in cols:
             fail(f"runs.csv: expected run, status, ..., seed, ..., error: {cols}")
         if timing[0] != "run" or timing[-4:] != page["runs.csv and runs_timing.csv (a sweep)"][0][-4:]:
             fail(f"runs_timing.csv: expected run, the clocks, wall_s, host, date, load_avg_1min: {timing}")
         check_columns("runs.csv", cols, list(dict.fromkeys(cols)))
         run_metrics = json.load(open(f"{tmp}/sweep/runs/0000/metrics.json"))
-        scalars = [n for n in leaves(run_metrics) if n.split(".")[0] not in ("config", "sabench", "schema_version", "seed")
+        scalars = [n for n in leaves(run_metrics) if n.split(".")[0] not in ("config", "sabench", "inputs", "schema_version", "seed")
                    and not isinstance(run_metrics.get(n.split(".")[0]), list)]
         for n in scalars:
             if n not in cols and n not in timing and n != "mode":

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "arbiter/arbiter.hpp"
+#include "robot/scene.hpp"
 #include "util/build_info.hpp"
 #include "util/clock.hpp"
 #include "util/error.hpp"
@@ -125,6 +126,9 @@ ExperimentResult experiment_run(const ExperimentDef& def, Settings& s, std::uint
   const double t_start = wall_s();
   const std::unique_ptr<ExperimentJob> job = def.make(s, seed, check_only);
   const CommonParams& p = job->common();
+  // The scene as it compiled for this run: a sweep resumed after the scene file changed, or a merge
+  // of runs of two scene files, is refused by it (harness/sweep_dir.hpp run_scene).
+  const nlohmann::json inputs = {{"scene", p.scene}, {"scene_digest", scene_digest(job->model())}};
   RenderParams rp = p.render;
   rp.enabled = rp.enabled || !view.video.empty();
   const auto renderer = renderer_open(job->model(), rp, check_only);
@@ -164,6 +168,7 @@ ExperimentResult experiment_run(const ExperimentDef& def, Settings& s, std::uint
   r.metrics["strength"] = arbiter_strength(s);  // how strongly its mechanism was set to act, for the fronts
   r.metrics["cycles_digest"] = hash_hex(trajectories);
   record_identity(r.metrics, s);  // schema version, sabench version and revision, effective config
+  r.metrics["inputs"] = inputs;
   r.metrics["run_time_s"] = wall_s() - t_start;
   write_text(out.file("metrics.json"), r.metrics.dump(2) + "\n");
   out.commit();

@@ -113,10 +113,23 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
           "it); merge the runs of one sabench, into a new --out (sabench sweep FILE --shard I/N --fresh runs a "
           "shard again)");
   };
+  // And one model a scene name (a scene file edited between two shards' runs gives two).
+  std::map<std::string, std::pair<std::string, std::string>> scenes;  // scene -> digest, the run that had it
+  const auto same_scene = [&](const std::string& dir, const nlohmann::json& rec) {
+    if (rec.value("status", "") == "failed") return;
+    const std::string run = dir + "/runs/" + rec["id"].get<std::string>();
+    const auto [scene, digest] = run_scene(run);
+    if (scene.empty()) return;
+    const auto [it, added] = scenes.emplace(scene, std::pair(digest, run));
+    if (!added && it->second.first != digest)
+      throw InputError("merge: '" + run + "' ran scene '" + scene + "' with digest " + digest + ", '" +
+                       it->second.second + "' with digest " + it->second.first +
+                       ": the scene file changed between them; the runs of one sweep use one scene");
+  };
   if (const auto existing = output_dir_exists(out, /*follow_link=*/true) ? sweep_dir_info(out) : std::nullopt;
       existing && existing->value("hash", "") == first.value("hash", ""))
-    for (const auto& rec : run_records(out)) same_sabench(out, rec);
-  for (const auto& [i, src] : chosen) same_sabench(src.first, src.second);
+    for (const auto& rec : run_records(out)) same_sabench(out, rec), same_scene(out, rec);
+  for (const auto& [i, src] : chosen) same_sabench(src.first, src.second), same_scene(src.first, src.second);
   const bool created = fs::symlink_status(out, ec).type() == fs::file_type::not_found;
   const DirLock lock = sweep_dir_open_merge(out, first);
   const SignalScope signals;  // a signal stops the merge between two runs

@@ -8,8 +8,10 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 #include "harness/atomic_file.hpp"
+#include "robot/scene.hpp"
 #include "util/build_info.hpp"
 #include "util/error.hpp"
 #include "util/output_dir.hpp"
@@ -159,8 +161,29 @@ bool record_kept(const std::string& path, const nlohmann::json& rec) {
   return rec.value("status", "") != "failed" && fs::is_regular_file(rd / "metrics.json");
 }
 
-// Every record of dir must be the run of this sweep at its index, and a kept one this sabench's.
+// Every record of dir must be the run of this sweep at its index, and a kept one this sabench's,
+// run with its scene as it compiles now.
 void check_records(const std::string& dir, const SweepFile& s, const std::vector<RunSpec>& runs) {
+  std::map<std::string, std::string> now;  // scene -> its digest now (compiled once)
+  const auto scene_kept = [&](const std::string& path) {
+    const auto [scene, was] = run_scene((fs::path(path).parent_path() / fs::path(path).stem()).string());
+    if (scene.empty()) return;
+    auto it = now.find(scene);
+    if (it == now.end()) {
+      std::string d;
+      try {
+        d = scene_digest(scene_load(scene).get());
+      } catch (const std::exception& e) {
+        d = std::string("(it does not load: ") + e.what() + ")";
+      }
+      it = now.emplace(scene, d).first;
+    }
+    if (it->second != was)
+      throw InputError("--out '" + dir + "' holds runs of another scene: '" + path + "' ran scene '" + scene +
+                       "', whose model had digest " + was + "; it now compiles to " + it->second +
+                       ". The runs of one sweep use one scene: restore the scene file, or pass --fresh to run them "
+                       "all again with it as it is, or another --out");
+  };
   for (const auto& path : record_files(dir)) {
     const auto rec = record_read(path);
     const auto index = (*rec)["index"].get<std::int64_t>();
@@ -171,6 +194,7 @@ void check_records(const std::string& dir, const SweepFile& s, const std::vector
                          ". The runs of one sweep come from one sabench (its results are those of the build that "
                          "ran it): pass --fresh to run them all again with this one, or another --out, or resume "
                          "with the sabench that recorded them");
+      if (record_kept(path, *rec)) scene_kept(path);
       continue;
     }
     throw InputError(
@@ -379,6 +403,16 @@ std::string run_recorded_by(const nlohmann::json& record) {
 }
 
 std::string sabench_identity() { return identity(build_info().version, build_info().git_revision); }
+
+std::pair<std::string, std::string> run_scene(const std::string& run_dir) {
+  const auto m = nlohmann::json::parse(read_text(run_dir + "/metrics.json"), nullptr, false);
+  if (!m.is_object() || !m.contains("inputs") || !m["inputs"].is_object()) return {};
+  const nlohmann::json& in = m["inputs"];
+  if (!in.contains("scene") || !in["scene"].is_string() || !in.contains("scene_digest") ||
+      !in["scene_digest"].is_string())
+    return {};
+  return {in["scene"].get<std::string>(), in["scene_digest"].get<std::string>()};
+}
 
 std::vector<nlohmann::json> run_records(const std::string& dir) {
   std::vector<nlohmann::json> out;

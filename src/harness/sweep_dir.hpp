@@ -85,6 +85,12 @@ void run_discard(const std::string& dir, const RunSpec& r, int child_pid);
 std::string run_recorded_by(const nlohmann::json& record);
 std::string sabench_identity();  // this binary, in the same words
 
+// The scene a finished run in run_dir ran, from its metrics.json's "inputs": its name or path and
+// the digest of the model it compiled to (robot/scene.hpp scene_digest); empty for a run that
+// recorded none. A resumed sweep refuses runs whose scene compiles otherwise now; a merge, runs of
+// one scene name with two digests (a scene file edited between them).
+std::pair<std::string, std::string> run_scene(const std::string& run_dir);
+
 // Every record in dir, by index: the finished runs (whose directory has metrics.json) and the
 // failed ones (status "failed": no usable result; they are run again by the next sweep).
 // InputError naming the file and field for a record that is not what a sweep writes.

@@ -21,7 +21,8 @@ namespace {
 // The run's identity (episode/experiment.hpp record_identity) is no metric: runs.csv stays the same
 // from one revision to the next (the machine context has the revision).
 bool skipped_metric(const std::string& key) {
-  return key == "config" || key == "seed" || key == "sabench" || key == "schema_version" || key.rfind("paper_", 0) == 0;
+  return key == "config" || key == "seed" || key == "sabench" || key == "inputs" || key == "schema_version" ||
+         key.rfind("paper_", 0) == 0;
 }
 
 // Scalar leaves of metrics.json with dotted names; arrays (per-trial lists) are left out.
