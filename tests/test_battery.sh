@@ -924,8 +924,9 @@ for sig in TERM INT HUP; do
         continue
       fi
       ended[unchanged]=$((${ended[unchanged]:-0} + 1))
-    elif [ ! -s "$tmp/rep18.md" ] || ! grep -qF "is now the reference" "$tmp/u18.out" ||
-      { [ $rc -ne 0 ] && ! grep -qF "the reference '$tmp/R18' was complete and is in place" "$tmp/u18.err"; }; then
+    # Said: stdout's line comes before a signal can act; the signal's own line only if it came while
+    # the update's outputs were alive (under ASan one came after, in the old reference's removal).
+    elif [ ! -s "$tmp/rep18.md" ] || ! grep -qF "is now the reference" "$tmp/u18.out"; then
       fail "$what, the reference updated, but: report $(ls "$tmp/rep18.md" 2>/dev/null), $(cat "$tmp/u18.out" "$tmp/u18.err")"
       continue
     else
