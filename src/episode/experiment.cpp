@@ -126,15 +126,16 @@ ExperimentResult experiment_run(const ExperimentDef& def, Settings& s, std::uint
   const double t_start = wall_s();
   const std::unique_ptr<ExperimentJob> job = def.make(s, seed, check_only);
   const CommonParams& p = job->common();
-  // The scene as it compiled for this run: a sweep resumed after the scene file changed, or a merge
-  // of runs of two scene files, is refused by it (harness/sweep_dir.hpp run_scene).
-  const nlohmann::json inputs = {{"scene", p.scene}, {"scene_digest", scene_digest(job->model())}};
   RenderParams rp = p.render;
   rp.enabled = rp.enabled || !view.video.empty();
   const auto renderer = renderer_open(job->model(), rp, check_only);
   std::unique_ptr<ExperimentTrial> first = job->trial(0);
   const EpisodeVideo video_checked(out_dir, view.video, rp);
   if (check_only) return {};
+  // The scene as it compiled for this run: a sweep resumed after the scene file changed, or a merge
+  // of runs of two scene files, is refused by it (harness/sweep_dir.hpp run_scene).
+  // Taken before the trials run, from the model as the job made it.
+  const nlohmann::json inputs = {{"scene", p.scene}, {"scene_digest", scene_digest(job->model())}};
 
   OutputDir out(out_dir);
   EpisodeVideo video(out, view.video, renderer.get(), rp);
