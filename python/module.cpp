@@ -30,10 +30,14 @@ pyb::tuple run(const std::string& name, const pyb::dict& config, std::uint64_t s
   // Ctrl-C (Python's SIGINT handler, and any other it has) acts at the next cycle: the run ends
   // with KeyboardInterrupt, its partial output removed as a failed run's (it ran on to the end).
   view.on_cycle = [] {
+    const pyb::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw pyb::error_already_set();
   };
   const ExperimentResult r = [&] {
     try {
+      // The run touches no Python object but in on_cycle and a Python arbiter (each takes the
+      // GIL): other threads (a threading.Timer, a GUI) run meanwhile.
+      const pyb::gil_scoped_release free;
       return experiment_run(name, s, seed, out_dir, false, view);
     } catch (const RuntimeError& e) {  // named as the command line names it: no hidden partial path
       throw RuntimeError(output_paths_shown(e.what()));

@@ -1058,6 +1058,12 @@ if [ -d "$pymod/sabench" ]; then
     # shellcheck disable=SC2086
     env PYTHONPATH="$pymod" ${SABENCH_TEST_PYTHON_ENV:-} timeout 120 /usr/bin/python3 "$1"
   }
+  pyrun_c() {  # pyrun_c CODE: the code under the module; an exception as one line "Type: message", exit 1
+    # shellcheck disable=SC2086
+    env PYTHONPATH="$pymod" ${SABENCH_TEST_PYTHON_ENV:-} timeout 120 /usr/bin/python3 -c "import sys
+try: exec(sys.argv[1])
+except Exception as e: sys.exit(f'{type(e).__name__}: {e}')" "$1"
+  }
   cat >"$tmp/thr18.py" <<PY
 import sys, threading, sabench
 e = sabench.$g17
@@ -1102,6 +1108,78 @@ PY
   holds 0 "$w" "" -- pyrun "$tmp/int18.py"
   rm -rf "$tmp/cut18" && cp -r "$tmp/sw" "$tmp/cut18" && head -c -200 "$tmp/sw/runs.csv" >"$tmp/cut18/runs.csv"
   holds 1 "$w" "" "InputError: $tmp/cut18/runs.csv: row 3 has" "of the header's" "cells: cut off" -- py "load('$tmp/cut18')"
+fi
+
+echo "--- 19. tenth round (issue 19): a scene edited while a sweep runs, the stop signals of a sweep, one writer of a new path"
+# A scene file edited while one session of a sweep runs (a geom moved 1 cm after run 0000): the
+# runs after it ran another model under the sweep's hash, found only at the next resume.
+rm -rf "$tmp/scn19" "$tmp/sw19" && mkdir "$tmp/scn19" && cp "$scenes"/*.xml "$tmp/scn19/"
+printf 'experiment = "spray"\nrepetitions = 4\njobs = 1\n[base]\nscene = "%s"\n"operator.points" = 300\n"operator.rows" = 1\n"run.approach_cycles" = 5\n"render.enabled" = false\n' \
+  "$tmp/scn19/spray.xml" >"$tmp/sw19.toml"
+(
+  for _ in $(seq 60000); do exists "$tmp/sw19/runs/0000.json" && break; sleep 0.01; done
+  sed -i 's/name="pedestal" type="cylinder" size="0.12 0.245" pos="0 0 0.245"/name="pedestal" type="cylinder" size="0.12 0.245" pos="0.01 0 0.245"/' "$tmp/scn19/spray.xml"
+) &
+editor=$!
+holds 2 "$w" "" "sweep: the scene '$tmp/scn19/spray.xml' changed while the sweep ran" "was not recorded" "kept in $tmp/sw19" \
+  -- "$sabench" sweep "$tmp/sw19.toml" --out "$tmp/sw19" --quiet
+wait $editor
+cases=$((cases + 1))
+if ! exists "$tmp/sw19/runs/0000.json" || exists "$tmp/sw19/runs/0003.json" || exists "$tmp/sw19/runs/.*partial-*"; then
+  fail "the sweep whose scene changed kept: $(ls -a "$tmp/sw19/runs")"
+else echo "ok: a scene edited during a sweep: the run that compiled it not recorded, the ones before kept"; fi
+cp "$scenes/spray.xml" "$tmp/scn19/spray.xml"
+holds 0 "$w" "" -- "$sabench" sweep "$tmp/sw19.toml" --out "$tmp/sw19" --quiet
+[ "$(grep -c '^000[0-3],ok,' "$tmp/sw19/runs.csv")" -eq 4 ] || fail "the resumed sweep after the scene was restored: $(cut -c1-40 "$tmp/sw19/runs.csv")"
+# The stop signals of a sweep are the single run's: SIGUSR1 (and SIGQUIT, ...) killed it by their
+# default action, its run in progress left as a hidden directory. An ignored SIGHUP (nohup) stays
+# ignored: it stopped the sweep.
+rm -rf "$tmp/sw19s"
+before=$(snap "$w")
+"$sabench" sweep "$tmp/sw19.toml" --out "$tmp/sw19s" >/dev/null 2>"$tmp/sw19s.err" &
+signal_after USR1 600 $! exists "$tmp/sw19s/runs/0000.json"
+stopped $? 138 "$tmp/sw19s.err" "sabench: interrupted by SIGUSR1: " "SIGUSR1 during a sweep: it stops as under SIGTERM"
+cases=$((cases + 1))
+if exists "$tmp/sw19s/runs/.*partial-*" || ! grep -qF "Resume with: sabench sweep $tmp/sw19.toml --out $tmp/sw19s" "$tmp/sw19s.err"; then
+  fail "SIGUSR1 during a sweep left $(ls -a "$tmp/sw19s/runs"); $(cat "$tmp/sw19s.err")"
+else echo "ok: SIGUSR1 during a sweep: no partial directory, the resume named"; fi
+holds 0 "$w" "" -- "$sabench" sweep "$tmp/sw19.toml" --out "$tmp/sw19s" --quiet
+rm -rf "$tmp/sw19h"
+env --ignore-signal=HUP "$sabench" sweep "$tmp/sw19.toml" --out "$tmp/sw19h" --quiet >/dev/null 2>"$tmp/sw19h.err" &
+signal_after HUP 600 $! exists "$tmp/sw19h/runs/0000.json"
+rc=$?
+cases=$((cases + 1))
+if [ $rc -ne 0 ] || [ "$(grep -c ',ok,' "$tmp/sw19h/runs.csv" 2>/dev/null)" -ne 4 ]; then
+  fail "a sweep under nohup got SIGHUP: exit $rc, $(cat "$tmp/sw19h.err")"
+else echo "ok: [0] a sweep with SIGHUP ignored (nohup) runs on through a hangup"; fi
+# A sweep file or its config given as a descriptor: recorded by that name, a resume read stdin again.
+holds 2 "$w" "" "sweep file '/dev/stdin' names a file descriptor, not a file" "give the file's own path" -- \
+  bash -c 'exec "$@" <"$0"' "$tiny" "$sabench" sweep /dev/stdin --out "$tmp/sw19d"
+printf 'experiment = "spray"\nconfig = "/dev/stdin"\n[grid]\nmode = ["direct"]\n' >"$tmp/sw19c.toml"
+holds 2 "$w" "" "$tmp/sw19c.toml:2: key 'config': '/dev/stdin' names a file descriptor, not a file" -- \
+  bash -c 'exec "$@" <"$0"' "$w/d/cfg.toml" "$sabench" sweep "$tmp/sw19c.toml" --out "$tmp/sw19d"
+# A near name is offered only when it is near: sweep --check suggested "--help, --quick".
+holds 2 "$w" "" "sweep: not expected: '--check' (see --help)" -- "$sabench" sweep "$tiny" --check
+# Two writers of one new path: the last replaced the first's (two first compare --update into a
+# reference that did not exist, nothing to lock). Unit-tested: Reliability.OutputDirAppearedMeanwhileIsNotReplaced.
+if [ -d "$pymod/sabench" ]; then
+  # copy.copy(env) gave a second object stepping the same episode, without a word.
+  holds 1 "$w" "" "TypeError: cannot copy or pickle a GraspEnv" -- \
+    pyrun_c "import copy, sabench; copy.copy(sabench.$g17)"
+  holds 1 "$w" "" "TypeError: cannot copy or pickle a SprayEnv" -- \
+    pyrun_c "import pickle, sabench; pickle.dumps(sabench.SprayEnv())"
+  # sabench.run held the GIL: a threading.Timer waited until the run returned.
+  cat >"$tmp/gil19.py" <<PY
+import threading, time, sabench
+fired = []
+t = threading.Timer(0.2, lambda: fired.append(time.time()))
+t.start()
+sabench.run("spray", {"operator.points": 600, "operator.rows": 2, "render.enabled": False})
+done = time.time()
+t.join()
+assert fired and fired[0] < done - 0.5, f"the timer fired {fired[0] - done:+.2f} s after the run returned"
+PY
+  holds 0 "$w" "" -- pyrun "$tmp/gil19.py"
 fi
 
 finish test_battery

@@ -10,8 +10,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <sstream>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -21,6 +24,8 @@
 #include "grasp/grasp_experiment.hpp"
 #include "harness/experiments.hpp"
 #include "spray/spray_experiment.hpp"
+#include "util/error.hpp"
+#include "util/output_dir.hpp"
 #include "util/registry.hpp"
 
 namespace sa {
@@ -304,6 +309,87 @@ TEST(Registry, SortedFoundAndADuplicateNameStopsTheProgram) {
   const auto names = arbiter_names();
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
   EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end());
+}
+
+// Two writers of one new path (two first compare --update into a reference that does not exist,
+// two runs into one new --out, two reports into one new file): the second to finish refuses to
+// replace what the first made meanwhile, and leaves it as it is.
+TEST(OutputDir, ANewPathMadeMeanwhileIsNotReplaced) {
+  const TempDir tmp("appeared");
+  fs::create_directories(tmp.path);
+  const auto slurp = [](const std::string& f) {
+    std::ifstream in(f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  // The other writer is another process (the hidden sibling is named by the pid).
+  const auto in_child = [](const std::function<void()>& write) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      try {
+        write();
+      } catch (...) {
+        _exit(1);
+      }
+      _exit(0);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the other writer failed";
+  };
+  const auto refused = [](const std::function<void()>& commit, const std::string& what) {
+    try {
+      commit();
+      ADD_FAILURE() << what << ": replaced what appeared meanwhile";
+    } catch (const RuntimeError& e) {
+      EXPECT_NE(std::string(e.what()).find("appeared while this ran"), std::string::npos) << e.what();
+    }
+  };
+  const std::string marker = std::string(kReferenceMarkerText) + " (";
+  const std::string ref = tmp.path + "/R";
+  {
+    OutputDir mine(ref, OutputKind::Reference);
+    write_text(mine.file(kReferenceMarker), marker + "mine)\n");
+    in_child([&] {
+      OutputDir other(ref, OutputKind::Reference);
+      write_text(other.file(kReferenceMarker), marker + "the other's)\n");
+      other.commit();
+    });
+    refused([&] { mine.commit(); }, "a reference");
+  }
+  EXPECT_EQ(slurp(ref + "/" + kReferenceMarker), marker + "the other's)\n");
+  const std::string run = tmp.path + "/o";
+  {
+    OutputDir mine(run, OutputKind::Run);
+    write_text(mine.file("metrics.json"), "{\"mine\": 1}\n");
+    in_child([&] {
+      OutputDir other(run, OutputKind::Run);
+      write_text(other.file("metrics.json"), "{\"other\": 1}\n");
+      other.commit();
+    });
+    refused([&] { mine.commit(); }, "a run's --out");
+  }
+  EXPECT_EQ(slurp(run + "/metrics.json"), "{\"other\": 1}\n");
+  const std::string report = tmp.path + "/rep.md";
+  const std::string magic(kReportFormat.magic);
+  {
+    OutputFile mine(report, kReportFormat, "--report");
+    write_text(mine.tmp(), magic + " mine\n");
+    in_child([&] {
+      OutputFile other(report, kReportFormat, "--report");
+      write_text(other.tmp(), magic + " the other's\n");
+      other.commit();
+    });
+    refused([&] { mine.commit(); }, "a --report file");
+  }
+  EXPECT_EQ(slurp(report), magic + " the other's\n");
+  // An existing result is replaced as before (compare --update's lock keeps two apart there).
+  {
+    OutputDir again(run, OutputKind::Run);
+    write_text(again.file("metrics.json"), "{\"again\": 1}\n");
+    again.commit();
+  }
+  EXPECT_EQ(slurp(run + "/metrics.json"), "{\"again\": 1}\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(tmp.path), fs::directory_iterator()), 3) << "hidden siblings left";
 }
 
 }  // namespace

@@ -133,7 +133,9 @@ wait_first() {  # wait_first DIR: until one run is finished (at most 60 s)
   return 1
 }
 for sig in INT TERM; do
-  "$sabench" sweep "$tmp/long.toml" --jobs 1 --out "$tmp/sig$sig" >"$tmp/sig.out" 2>"$tmp/sig.err" &
+  # A script's background job starts with SIGINT ignored, which the sweep keeps (as under nohup):
+  # at its default, as a terminal's Ctrl-C finds it.
+  env --default-signal="$sig" "$sabench" sweep "$tmp/long.toml" --jobs 1 --out "$tmp/sig$sig" >"$tmp/sig.out" 2>"$tmp/sig.err" &
   pid=$!
   wait_first "$tmp/sig$sig" || fail "SIG$sig: no run finished"
   t0=$(date +%s%N)

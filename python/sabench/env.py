@@ -103,6 +103,18 @@ class _Env:
     def close(self):
         self._core.close()
 
+    # The episode is the C++ core's: a shallow copy would be a second object stepping the same
+    # episode, a deep copy or a pickle cannot carry it. A new environment with the config is the copy.
+    def __copy__(self):
+        raise TypeError(f"cannot copy or pickle a {type(self).__name__}: its episode is the C++ core's, which a copy would "
+                        "share; make another environment with the same config and seed")
+
+    def __deepcopy__(self, memo):
+        self.__copy__()
+
+    def __reduce_ex__(self, protocol):
+        self.__copy__()
+
 
 class GraspEnv(_Env):
     """The grasping task (clear the table into the bin) one 50 Hz control cycle a step.

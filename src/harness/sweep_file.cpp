@@ -167,6 +167,10 @@ toml::table sweep_toml(const std::string& path) {
     throw InputError("sweep file '" + path +
                      "': " + (kind == "nothing" ? "no such file" : "is " + kind + ", not a file") +
                      ": expected a sweep file (TOML), e.g. bench/fig6.toml");
+  if (path_names_descriptor(path))
+    throw InputError("sweep file '" + path +
+                     "' names a file descriptor, not a file: a sweep is named after its file and a resume reads it "
+                     "again by that name; give the file's own path");
   const std::string text = read_text(path);
   toml_refuse_unsafe(text, path);
   try {
@@ -324,6 +328,10 @@ SweepFile sweep_file_load(const std::string& path, bool quick) {
              (kind == "nothing" ? "no such file '" + resolved.string() + "'"
                                 : "'" + resolved.string() + "' is " + kind + ": expected a regular file") +
                  " (relative paths are taken from the sweep file's directory)");
+    if (path_names_descriptor(resolved.string()))
+      p.fail(root.get("config"), "config",
+             "'" + resolved.string() + "' names a file descriptor, not a file: each run reads the config again by " +
+                 "that name; give the file's own path");
     s.config = resolved.string();
   }
 

@@ -9,6 +9,7 @@
 #include <functional>
 #include <iostream>
 #include <mutex>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -78,11 +79,16 @@ SignalScope::SignalScope() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &sa, &old_[k]);
+  for (int k = 0; k < kNumStopSignals; ++k) {
+    sigaction(kStopSignals[k], nullptr, &old_[k]);
+    set_[k] = (old_[k].sa_flags & SA_SIGINFO) != 0 || old_[k].sa_handler != SIG_IGN;
+    if (set_[k]) sigaction(kStopSignals[k], &sa, nullptr);
+  }
 }
 
 SignalScope::~SignalScope() {
-  for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &old_[k], nullptr);
+  for (int k = 0; k < kNumStopSignals; ++k)
+    if (set_[k]) sigaction(kStopSignals[k], &old_[k], nullptr);
 }
 
 std::string sweep_resume_command(const SweepFile& s, const SweepOptions& o) {
@@ -172,9 +178,21 @@ struct SweepPool {
   std::atomic<bool> halt{false};  // a run rejected its configuration: start no more
   std::mutex mu;                  // guards active, usage_error, worker_error and stderr
   std::set<pid_t> active;
-  std::string usage_error, worker_error;  // the first run that refused its config; an exception in a worker
-  std::string config_error;               // the config file changed while the sweep ran
+  std::string usage_error, worker_error;      // the first run that refused its config; an exception in a worker
+  std::string changed_error;                  // the config file or a scene changed while the sweep ran
+  std::map<std::string, std::string> scenes;  // scene -> the digest of the model its runs compiled
 };
+
+// Each finished run's scene (run_scene), as the runs of this session are held to it.
+std::map<std::string, std::string> finished_scenes(const std::vector<RunSpec>& runs, const std::string& out) {
+  std::map<std::string, std::string> scenes;
+  for (const auto& r : runs)
+    if (run_finished(out, r)) {
+      const auto [scene, digest] = run_scene(run_dir(out, r));
+      if (!scene.empty()) scenes.emplace(scene, digest);
+    }
+  return scenes;
+}
 
 // Whether the sweep's config file still has the keys and values the sweep's hash covers: the
 // children read the file, so an edit while the sweep runs would give runs of another sweep under
@@ -190,10 +208,28 @@ bool config_kept(SweepPool& w, const RunSpec& r) {
   if (now == w.s.config_digest) return true;
   std::lock_guard<std::mutex> lock(w.mu);
   w.halt = true;
-  if (w.config_error.empty())
-    w.config_error = "the config file '" + w.s.config +
-                     "' changed while the sweep ran (its keys and values had digest " + w.s.config_digest + ", now " +
-                     now + "): run " + r.id + " was not recorded";
+  if (w.changed_error.empty())
+    w.changed_error = "the config file '" + w.s.config +
+                      "' changed while the sweep ran (its keys and values had digest " + w.s.config_digest + ", now " +
+                      now + "): run " + r.id + " was not recorded";
+  return false;
+}
+
+// Whether finished run r compiled its scene to the model the sweep's other runs with that scene
+// did (the first one's, or the resumed runs'): a scene file edited while the sweep runs would mix
+// runs of two scenes under one hash. Sets w.changed_error (and halts) when it does not.
+bool scene_kept(SweepPool& w, const RunSpec& r) {
+  if (!fs::is_regular_file(run_dir(w.o.out, r) + "/metrics.json")) return true;
+  const auto [scene, digest] = run_scene(run_dir(w.o.out, r));
+  if (scene.empty()) return true;
+  std::lock_guard<std::mutex> lock(w.mu);
+  const auto [it, first] = w.scenes.emplace(scene, digest);
+  if (first || it->second == digest) return true;
+  w.halt = true;
+  if (w.changed_error.empty())
+    w.changed_error = "the scene '" + scene +
+                      "' changed while the sweep ran (its runs compiled it to a model with digest " + it->second +
+                      ", run " + r.id + " to one with digest " + digest + "): run " + r.id + " was not recorded";
   return false;
 }
 
@@ -271,7 +307,7 @@ bool run_one(SweepPool& w, const RunSpec& r) {
     ++w.discarded;
     return true;
   }
-  if (!config_kept(w, r)) {  // it may have read the other config: its result goes
+  if (!config_kept(w, r) || !scene_kept(w, r)) {  // it may have read the other file: its result goes
     run_discard(w.o.out, r, pid);
     fs::remove_all(run_dir(w.o.out, r), ec);
     ++w.discarded;
@@ -363,6 +399,7 @@ SweepOutcome sweep_run(const SweepFile& s, const SweepOptions& o) {
   sweep_dir_open(o.out, s, runs, o.fresh, dir_lock);
 
   SweepPool w(s, o, pending_runs(runs, o, out));
+  w.scenes = finished_scenes(runs, o.out);
   const SignalScope signals;
   pool_run(w, worker_count(s, o, w.pending.size()));
 
@@ -377,9 +414,9 @@ SweepOutcome sweep_run(const SweepFile& s, const SweepOptions& o) {
     throw RuntimeError("the sweep stopped: " + w.worker_error + " (" + std::to_string(w.done) + " runs recorded in " +
                        o.out + "; rerunning the command continues)");
   }
-  if (!w.config_error.empty()) {
+  if (!w.changed_error.empty()) {
     sweep_results_write(o.out);  // the runs finished so far stay usable
-    throw InputError("sweep: " + w.config_error + "; " + std::to_string(w.done) + (w.done == 1 ? " run" : " runs") +
+    throw InputError("sweep: " + w.changed_error + "; " + std::to_string(w.done) + (w.done == 1 ? " run" : " runs") +
                      " finished before " + (w.done == 1 ? "is" : "are") + " kept in " + o.out +
                      ". Restore the file and rerun the command to resume, or pass --fresh to run the sweep " +
                      "again with the file as it is now");

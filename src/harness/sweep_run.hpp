@@ -1,13 +1,14 @@
 #pragma once
 // Running a sweep: the runs of the shard that are not finished yet, --jobs at a time, each as a
 // child process (harness/run_process.hpp) writing its own directory atomically; then runs.csv and
-// summary.json. SIGINT/SIGTERM/SIGHUP: the children are stopped, the runs in progress discarded (their
-// partial directories removed), the finished ones kept, and the caller is told how to resume.
+// summary.json. A stop signal (SIGINT, SIGTERM, SIGHUP, ...): the children are stopped, the runs in progress discarded
+// (their partial directories removed), the finished ones kept, and the caller is told how to resume.
 #include <csignal>
 #include <string>
 
 #include "harness/shard.hpp"
 #include "harness/sweep_file.hpp"
+#include "util/output_dir.hpp"
 
 namespace sa {
 
@@ -49,12 +50,14 @@ void sweep_check(const SweepFile& s, const SweepOptions& o);
 // The command that continues an interrupted sweep.
 std::string sweep_resume_command(const SweepFile& s, const SweepOptions& o);
 
-// True once SIGINT, SIGTERM or SIGHUP arrived during a sweep or merge (the reproduce command stops then).
+// The first stop signal (SIGINT, SIGTERM, SIGHUP, ...: util/output_dir.hpp kStopSignals) that
+// arrived during a sweep or merge, 0 if none (the reproduce command stops then).
 int sweep_signal_received();
 
-// For its lifetime, SIGINT, SIGTERM and SIGHUP only set sweep_signal_received (cleared at the
-// start) instead of ending the process: the sweep or merge stops where its directory is whole, and
-// says how to go on. The previous actions are restored after.
+// For its lifetime, the stop signals only set sweep_signal_received (cleared at the start) instead
+// of ending the process: the sweep or merge stops where its directory is whole, and says how to go
+// on. One that is ignored stays ignored (SIGHUP under nohup: the sweep goes on). The previous
+// actions are restored after.
 class SignalScope {
  public:
   SignalScope();
@@ -63,8 +66,8 @@ class SignalScope {
   SignalScope& operator=(const SignalScope&) = delete;
 
  private:
-  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
-  struct sigaction old_[3]{};
+  struct sigaction old_[kNumStopSignals] {};
+  bool set_[kNumStopSignals]{};
 };
 
 }  // namespace sa

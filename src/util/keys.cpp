@@ -264,10 +264,13 @@ std::string Schema::suggest(const std::string& name) const {
 }
 
 std::string nearest_names(const std::string& name, const std::vector<std::string>& choices) {
-  std::size_t best = std::max<std::size_t>(2, name.size() / 4) + 1;
+  // At most 2 edits, or a quarter of the name: "--check" is not near "--help" (3 edits).
+  const std::size_t limit = std::max<std::size_t>(2, name.size() / 4);
+  std::size_t best = limit + 1;
   std::vector<std::string> near;
   for (const std::string& c : choices) {
     const std::size_t d = edit_distance(name, c);
+    if (d > limit) continue;
     if (d < best) {
       best = d;
       near = {c};

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cctype>
 #include <cerrno>
+#include <cstdio>  // renameat2
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -61,9 +62,9 @@ static_assert(std::atomic<int>::is_always_lock_free);
 // ...: they left the partial directory, without a word); each only while it has that default. An
 // ignored signal stays ignored (SIGINT of a background job in a script, SIGHUP under nohup), and a
 // program's own handler stays its own: Python's SIGINT raises KeyboardInterrupt and the run goes on,
-// so removing its directory under it made the run fail writing. SIGPIPE and SIGXFSZ main ignores.
-constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU};
-constexpr int kNumSignals = sizeof(kSignals) / sizeof(kSignals[0]);
+// so removing its directory under it made the run fail writing (kStopSignals).
+constexpr const int (&kSignals)[kNumStopSignals] = kStopSignals;
+constexpr int kNumSignals = kNumStopSignals;
 
 std::mutex g_install_mutex;  // guards g_active and the saved actions (never taken by the handler)
 int g_active = 0;
@@ -378,6 +379,19 @@ std::string path_kind(const std::string& path, bool follow) {
   return kind_of(follow ? fs::status(path, ec) : fs::symlink_status(path, ec));
 }
 
+bool path_names_descriptor(const std::string& path) {
+  std::error_code ec;
+  fs::path p = fs::absolute(path, ec);
+  for (int hop = 0; hop < 40 && !ec; ++hop) {  // 40: the system's own limit of links followed
+    const std::string s = p.lexically_normal().string();
+    if (s.rfind("/proc/", 0) == 0 || s.rfind("/dev/fd/", 0) == 0) return true;
+    if (!fs::is_symlink(p, ec)) return false;
+    const fs::path to = fs::read_symlink(p, ec);
+    p = to.is_absolute() ? to : p.parent_path() / to;
+  }
+  return false;
+}
+
 void output_path_check(const std::string& path, const std::string& what, bool sibling) {
   if (path.find_first_not_of(" \t") == std::string::npos)
     throw InputError(what + ": the path is only blanks: expected a path (a name of spaces is easily mistaken)");
@@ -656,8 +670,23 @@ void output_writable_check(const std::string& path, const std::string& option, b
   partial_drop(dir, made, /*committed=*/false, slot);
 }
 
+namespace {
+
+// rename(from, to) where `to` was not there: EEXIST if one was made since the caller looked (two
+// sabench writing one new path), else 0 or the errno. A file system without RENAME_NOREPLACE
+// (EINVAL) takes a plain rename.
+int rename_new(const fs::path& from, const fs::path& to) {
+  if (renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) == 0) return 0;
+  if (errno != EINVAL) return errno == ENOTEMPTY ? EEXIST : errno;
+  return std::rename(from.c_str(), to.c_str()) == 0 ? 0 : errno;
+}
+
+}  // namespace
+
 OutputDir::OutputDir(std::string dir, OutputKind kind) : dir_(std::move(dir)), kind_(kind) {
   output_dir_check(dir_, kind_);
+  std::error_code ec;
+  existed_ = fs::symlink_status(normal_path(dir_), ec).type() != fs::file_type::not_found;
   tmp_ = partial_make(dir_, kind_ == OutputKind::Reference ? "the reference" : "--out", "cannot create directory",
                       made_, slot_);
 }
@@ -687,13 +716,21 @@ void OutputDir::commit() {
   }
   // Named as the user gave it (compare has no --out: its reference is "the reference").
   const std::string what = (kind_ == OutputKind::Reference ? "the reference '" : "--out '") + dir_ + "'";
+  const std::string appeared =
+      what +
+      " appeared while this ran (another sabench made it meanwhile?): it was not replaced; this output is dropped";
   fs::path old;
   {
     // The two renames are not interrupted by SIGINT/SIGTERM/SIGHUP in this thread; a handler
     // running in another thread waits for them (kCommitting).
     const SignalsBlocked blocked;
     Slot* s = slot_ >= 0 ? &g_slots[slot_] : nullptr;
-    if (status_of(p, false, what).type() != fs::file_type::not_found) old = hidden_sibling(p, ".old-");
+    if (status_of(p, false, what).type() != fs::file_type::not_found) {
+      // Made by another sabench while this one ran (two first compare --update, two runs into one
+      // new --out): the other's, and not replaced by this one's.
+      if (!existed_) throw RuntimeError(appeared);
+      old = hidden_sibling(p, ".old-");
+    }
     if (s && old.string().size() < kPath) std::memcpy(s->old, old.c_str(), old.string().size() + 1);
     if (s) s->state.store(kCommitting);
     ec.clear();
@@ -702,7 +739,16 @@ void OutputDir::commit() {
       if (s) s->state.store(kWriting);
       throw RuntimeError(what + ": cannot replace the old results: " + ec.message() + "; it is as it was");
     }
-    fs::rename(tmp_, p, ec);
+    if (old.empty()) {  // refused if one was made since the look above
+      if (const int err = rename_new(tmp_, p); err == EEXIST) {
+        if (s) s->state.store(kWriting);
+        throw RuntimeError(appeared);
+      } else if (err) {
+        ec = std::error_code(err, std::generic_category());
+      }
+    } else {
+      fs::rename(tmp_, p, ec);
+    }
     if (ec) {
       if (!old.empty()) fs::rename(old, p);  // put the old results back
       if (s) s->state.store(kWriting);
@@ -717,6 +763,8 @@ void OutputDir::commit() {
 OutputFile::OutputFile(std::string path, const FileFormat& f, std::string option)
     : path_(std::move(path)), option_(std::move(option)), format_(f) {
   output_file_check(path_, format_, option_);
+  std::error_code ec;
+  existed_ = fs::symlink_status(normal_path(path_), ec).type() != fs::file_type::not_found;
   dir_ = partial_make(path_, option_, "cannot create a file beside it", made_, slot_);
   tmp_ = (fs::path(dir_) / normal_path(path_).filename()).string();
 }
@@ -732,7 +780,14 @@ void OutputFile::commit() {
   std::error_code ec;
   {
     const SignalsBlocked blocked;  // the rename and the state change are not interrupted
-    fs::rename(tmp_, normal_path(path_), ec);
+    const fs::path p = normal_path(path_);
+    if (const bool there = fs::symlink_status(p, ec).type() != fs::file_type::not_found; !existed_ && there)
+      ec = std::make_error_code(std::errc::file_exists);
+    else if (!existed_) ec = std::error_code(rename_new(tmp_, p), std::generic_category());
+    else fs::rename(tmp_, p, ec);
+    if (ec == std::errc::file_exists)
+      throw RuntimeError(option_ + " '" + path_ + "' appeared while this ran (another sabench made it meanwhile?): " +
+                         "it was not replaced; this file is dropped");
     if (ec) throw RuntimeError(option_ + " '" + path_ + "': cannot move the file into place: " + ec.message());
     committed_ = true;
     if (slot_ >= 0) g_slots[slot_].state.store(kCommitted);  // nothing left to remove

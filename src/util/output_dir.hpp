@@ -50,6 +50,7 @@ class OutputDir {
   std::string dir_, tmp_;
   OutputKind kind_;
   std::vector<std::string> made_;  // parent directories this OutputDir created, deepest first
+  bool existed_ = false;           // dir was there at the start: a dir that appears meanwhile is not replaced
   bool committed_ = false;
   int slot_ = -1;  // this directory's entry in the signal handler's table (-1: none)
 };
@@ -80,6 +81,11 @@ inline constexpr std::size_t kPathMax = 3840, kNameMax = 255, kOutputNameMax = 2
 // inside --out), only blanks, or holding a control character (a newline would split the lines of
 // the messages, logs and listings that name it).
 void output_path_check(const std::string& path, const std::string& what, bool sibling = true);
+
+// The signals an OutputDir handles, and a sweep or merge stops on (harness/sweep_run.hpp
+// SignalScope): those whose default action ends the process. SIGPIPE and SIGXFSZ main ignores.
+inline constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU};
+inline constexpr int kNumStopSignals = sizeof(kStopSignals) / sizeof(kStopSignals[0]);
 
 // "SIGINT", "SIGTERM", "SIGHUP", ... (the signals an OutputDir handles); async-signal-safe.
 const char* signal_name(int sig);
@@ -171,6 +177,7 @@ class OutputFile {
   std::string path_, option_, dir_, tmp_;
   const FileFormat& format_;
   std::vector<std::string> made_;
+  bool existed_ = false;  // path was there at the start: a file that appears meanwhile is not replaced
   bool committed_ = false;
   int slot_ = -1;
 };
@@ -190,6 +197,9 @@ void output_parents_remove(const std::vector<std::string>& made);
 // What is at path, for messages: "a regular file", "a directory", "a FIFO", "a character device",
 // "a block device", "a socket", "a symbolic link" (unless follow), or "nothing" (missing).
 std::string path_kind(const std::string& path, bool follow = false);
+// Whether path, or a link it is followed through, names a file descriptor (/dev/stdin, /dev/fd/N,
+// /proc/self/fd/N): a file for one reading, not one that is read again by that name.
+bool path_names_descriptor(const std::string& path);
 
 // Cleans up after OutputDirs of processes that are gone (killed with SIGKILL) in directory
 // `parent`: their hidden siblings ".NAME.partial-PID" and ".NAME.tmp-PID" (write_text_atomic's) are

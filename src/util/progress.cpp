@@ -58,12 +58,15 @@ void Progress::draw(double done, const std::string& detail, bool last) {
   }
   std::fflush(stderr);
   drawn_ = true;
+  drawn_done_ = done;
+  drawn_detail_ = detail;
 }
 
 void Progress::finish() {
   if (quiet_) return;
-  // A last line: on a terminal always (it ends the bar), in a log when lines were printed.
-  if (tty_ || drawn_) draw(done_, detail_, true);
+  // A last line: on a terminal always (it ends the bar), in a log when lines were printed and the
+  // last one said something else (a log of a check pass that ended at a line showed it twice).
+  if (tty_ || (drawn_ && (done_ != drawn_done_ || detail_ != drawn_detail_))) draw(done_, detail_, true);
   drawn_ = false;
 }
 

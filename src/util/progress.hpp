@@ -25,6 +25,8 @@ class Progress {
   double done_ = 0;
   std::string detail_;
   bool drawn_ = false;
+  double drawn_done_ = -1;    // the count of the last line drawn
+  std::string drawn_detail_;  // and its detail
 };
 
 std::string format_duration(double seconds);
