@@ -4,6 +4,7 @@ than their colour; log axes with a labelled tick at each decade and minor ticks 
 microseconds. Debian's python3-matplotlib (run with /usr/bin/python3)."""
 import io
 import math
+import os
 
 import matplotlib
 from PIL import Image  # python3-pil, a dependency of python3-matplotlib
@@ -29,13 +30,40 @@ matplotlib.rcParams.update({
 })
 
 
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def png_refusal(path):
+    """Why a figure may not be written at path, or None: what is there must be nothing or a PNG
+    (a regular file with PNG's signature), the rule of sabench's `render --out` (a user's text
+    file named like a figure was overwritten)."""
+    if not os.path.lexists(path):
+        return None
+    if not os.path.islink(path) and os.path.isfile(path):
+        with open(path, "rb") as f:
+            if f.read(len(PNG_SIGNATURE)) == PNG_SIGNATURE:
+                return None
+    return f"'{path}' exists and is not a PNG: a figure replaces only a PNG; give another directory"
+
+
 def save(fig, path, **kw):
     """Writes fig as a PNG of at most 256 colours: plots and colour maps lose nothing visible, and
-    the committed figures (results/figures) take about a third of the space of full-colour PNGs."""
+    the committed figures (results/figures) take about a third of the space of full-colour PNGs.
+    Whole or not at all (a hidden file beside it, renamed), and only over a PNG (png_refusal)."""
+    why = png_refusal(path)
+    if why:
+        raise FileExistsError(why)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", **kw)
     buf.seek(0)
-    Image.open(buf).convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT).save(path, optimize=True)
+    tmp = os.path.join(os.path.dirname(path), f".{os.path.basename(path)}.tmp-{os.getpid()}")
+    try:
+        img = Image.open(buf).convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT)
+        img.save(tmp, format="PNG", optimize=True)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
 
 
 def series(i, linestyle=None):

@@ -22,7 +22,7 @@ import zlib
 import numpy as np
 
 from figure_style import log_axis, plt, save, series, US
-from report_common import NOT_TESTABLE, fmt, mean_std, num, rows, sweep_section
+from report_common import NOT_TESTABLE, fmt, input_error, mean_std, num, rows, sweep_section
 from report_common import method as run_method
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -65,10 +65,17 @@ _data_cache = {}
 def figure_data(sweep_dir):
     """The sweep's figure_data.json ({"runs": {id: {"config": {...}, "timing_by_points": [...]}}}), {} if none."""
     if sweep_dir not in _data_cache:
+        path = os.path.join(sweep_dir, FIGURE_DATA)
         try:
-            _data_cache[sweep_dir] = json.load(open(os.path.join(sweep_dir, FIGURE_DATA)))
-        except (OSError, ValueError):
+            with open(path) as f:
+                _data_cache[sweep_dir] = json.load(f)
+        except FileNotFoundError:
             _data_cache[sweep_dir] = {}
+        except ValueError as e:  # the figures were drawn without it, and the report said nothing
+            input_error(f"{path}: not JSON ({e}): make-figures writes it from the runs' files; "
+                        "restore it (the reference's is committed)")
+        if not isinstance(_data_cache[sweep_dir], dict) or not isinstance(_data_cache[sweep_dir].get("runs", {}), dict):
+            input_error(f"{path}: expected an object with \"runs\": {{run id: ...}}; restore it")
     return _data_cache[sweep_dir].get("runs", {})
 
 
@@ -101,10 +108,17 @@ def write_figure_data(sweep_dir, rs):
         if int(r["seed"]) == first_seed and os.path.exists(os.path.join(run_dir, "thickness.csv")):
             e["thickness"] = thickness_map(os.path.join(run_dir, "thickness.csv"))
         out[r["run"]] = e
-    with open(os.path.join(sweep_dir, FIGURE_DATA), "w") as f:
-        json.dump({"about": "what scripts/make-figures needs beyond runs.csv (figures_spray.py FIGURE_KEYS, TIMING_SWEEPS)",
-                   "runs": out}, f, sort_keys=True)
-        f.write("\n")
+    path = os.path.join(sweep_dir, FIGURE_DATA)
+    tmp = f"{path}.tmp-{os.getpid()}"  # whole or not at all: the next make-figures reads it
+    try:
+        with open(tmp, "w") as f:
+            json.dump({"about": "what scripts/make-figures needs beyond runs.csv (figures_spray.py FIGURE_KEYS, "
+                                "TIMING_SWEEPS)", "runs": out}, f, sort_keys=True)
+            f.write("\n")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
     _data_cache.pop(sweep_dir, None)
 
 

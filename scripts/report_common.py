@@ -7,6 +7,28 @@ import math
 import os
 import statistics
 import subprocess
+import sys
+
+
+def input_error(message):
+    """A file of ROOT that is not what it should be: one line naming it, exit 2 (main's cleanup runs)."""
+    print(f"scripts/make-figures: error: {message}", file=sys.stderr)
+    raise SystemExit(2)
+
+
+def table(path):
+    """The rows of a CSV table as dicts; a row with more or fewer cells than the header (a file cut
+    off, read with empty cells before) is an input_error naming the file and the row."""
+    with open(path, newline="") as f:
+        lines = list(csv.reader(f))
+    if not lines:
+        input_error(f"{path}: empty: expected a header and a row per run (sabench sweep writes it)")
+    header = lines[0]
+    for i, cells in enumerate(lines[1:], 1):
+        if len(cells) != len(header):
+            input_error(f"{path}: row {i} has {len(cells)} of the header's {len(header)} cells: cut off or edited; "
+                        "rerun the sweep (sabench sweep resumes it) or restore the file")
+    return [dict(zip(header, cells)) for cells in lines[1:]]
 
 
 def rows(sweep_dir):
@@ -14,12 +36,10 @@ def rows(sweep_dir):
     path = os.path.join(sweep_dir, "runs.csv")
     if not os.path.exists(path):
         return None
-    with open(path, newline="") as f:
-        runs = [r for r in csv.DictReader(f) if r["status"] in ("ok", "stopped")]
+    runs = [r for r in table(path) if r.get("status") in ("ok", "stopped")]
     tpath = os.path.join(sweep_dir, "runs_timing.csv")
     if os.path.exists(tpath):
-        with open(tpath, newline="") as f:
-            timing = {t["run"]: t for t in csv.DictReader(f)}
+        timing = {t["run"]: t for t in table(tpath)}
         for r in runs:
             r.update({k: v for k, v in timing.get(r["run"], {}).items() if k != "run"})
     return runs

@@ -1160,6 +1160,47 @@ holds 2 "$w" "" "$tmp/sw19c.toml:2: key 'config': '/dev/stdin' names a file desc
   bash -c 'exec "$@" <"$0"' "$w/d/cfg.toml" "$sabench" sweep "$tmp/sw19c.toml" --out "$tmp/sw19d"
 # A near name is offered only when it is near: sweep --check suggested "--help, --quick".
 holds 2 "$w" "" "sweep: not expected: '--check' (see --help)" -- "$sabench" sweep "$tiny" --check
+# scripts/make-figures under the rule of every writer: a user's REPORT.md in OUT was overwritten
+# (exit 0), a figure set was half written on an error or a signal, a corrupt figure_data.json drew
+# the figures without it (exit 0, nothing said), a runs.csv cut off gave a traceback.
+mf="$here/../scripts/make-figures"
+rm -rf "$tmp/mf19" && mkdir -p "$tmp/mf19/root" "$w/mf" && cp -r "$here/../results/fig6" "$tmp/mf19/root/"
+echo '# my report' >"$w/mf/REPORT.md"
+holds 2 "$w" "" "scripts/make-figures: error: '$w/mf/REPORT.md' exists and is not a report make-figures wrote" -- \
+  /usr/bin/python3 "$mf" "$tmp/mf19/root" "$w/mf"
+rm "$w/mf/REPORT.md" && mkdir "$w/mf/figures" && echo 'mine' >"$w/mf/figures/notes.txt"
+holds 2 "$w" "" "'$w/mf/figures' holds 'notes.txt', which is not a PNG make-figures wrote" -- \
+  /usr/bin/python3 "$mf" "$tmp/mf19/root" "$w/mf"
+rm -r "$w/mf/figures" && ln -s "$w/d/thesis.tex" "$w/mf/REPORT.md"
+holds 2 "$w" "" "'$w/mf/REPORT.md' exists and is not a report make-figures wrote" -- \
+  /usr/bin/python3 "$mf" "$tmp/mf19/root" "$w/mf"
+rm "$w/mf/REPORT.md"
+holds 0 "$w" mf -- /usr/bin/python3 "$mf" "$tmp/mf19/root" "$w/mf"
+[ -f "$w/mf/REPORT.md" ] && [ -f "$w/mf/figures/fig6.png" ] && [ "$(ls -A "$w/mf" | wc -l)" -eq 2 ] || fail "make-figures wrote $(ls -A "$w/mf")"
+holds 0 "$w" mf -- /usr/bin/python3 "$mf" "$tmp/mf19/root" "$w/mf"  # its own output is replaced
+cp -r "$tmp/mf19/root" "$tmp/mf19/bad" && echo '{bad' >"$tmp/mf19/bad/fig6/figure_data.json"
+holds 2 "$w" "" "scripts/make-figures: error: $tmp/mf19/bad/fig6/figure_data.json: not JSON" -- \
+  /usr/bin/python3 "$mf" "$tmp/mf19/bad" "$w/mf_new"
+cp "$tmp/mf19/root/fig6/figure_data.json" "$tmp/mf19/bad/fig6/" && head -c -300 "$tmp/mf19/root/fig6/runs.csv" >"$tmp/mf19/bad/fig6/runs.csv"
+holds 2 "$w" "" "scripts/make-figures: error: $tmp/mf19/bad/fig6/runs.csv: row" "cells: cut off or edited" -- \
+  /usr/bin/python3 "$mf" "$tmp/mf19/bad" "$w/mf"
+for sig in TERM INT; do
+  before=$(snap "$w")
+  env --default-signal=INT /usr/bin/python3 "$mf" "$tmp/mf19/root" "$w/mf" >/dev/null 2>"$tmp/mf19.err" &
+  signal_after "$sig" 60 $! exists "$w/mf/.make-figures.partial-*"
+  stopped $? $((128 + $(kill -l "$sig"))) "$tmp/mf19.err" "scripts/make-figures: interrupted by SIG$sig: no figure or report was written, OUT is as it was" \
+    "SIG$sig during make-figures: its earlier output as it was, nothing staged left"
+done
+# scripts/plot-bench replaced a user's file named as one of its figures (a text file, exit 0).
+mkdir -p "$w/pb" && echo 'my notes' >"$w/pb/gA_vs_points.png"
+holds 2 "$w" "" "scripts/plot-bench: error: '$w/pb/gA_vs_points.png' exists and is not a PNG" -- \
+  /usr/bin/python3 "$here/../scripts/plot-bench" "$here/../results/microbench/bench.json" "$w/pb"
+# scripts/cluster/gnu-parallel-sweep removed any file named as its joblog in --out.
+if command -v parallel >/dev/null; then
+  mkdir -p "$w/cl" && echo 'my notes' >"$w/cl/tiny.joblog"
+  holds 2 "$w" "" "gnu-parallel-sweep: error: '$w/cl/tiny.joblog' exists and is not a GNU parallel joblog" -- \
+    env SABENCH="$sabench" bash "$here/../scripts/cluster/gnu-parallel-sweep" --out "$w/cl" "$tiny" 2 :
+fi
 # Two writers of one new path: the last replaced the first's (two first compare --update into a
 # reference that did not exist, nothing to lock). Unit-tested: Reliability.OutputDirAppearedMeanwhileIsNotReplaced.
 if [ -d "$pymod/sabench" ]; then
