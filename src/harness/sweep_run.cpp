@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
-#include <mutex>
 #include <map>
+#include <mutex>
 #include <set>
 #include <thread>
 
@@ -176,7 +176,7 @@ struct SweepPool {
   std::atomic<size_t> next{0};
   std::atomic<int> done{0}, failed{0}, stopped{0}, discarded{0}, workers_left{0};
   std::atomic<bool> halt{false};  // a run rejected its configuration: start no more
-  std::mutex mu;                  // guards active, usage_error, worker_error and stderr
+  std::mutex mu;                  // guards active, the errors, scenes and stderr
   std::set<pid_t> active;
   std::string usage_error, worker_error;      // the first run that refused its config; an exception in a worker
   std::string changed_error;                  // the config file or a scene changed while the sweep ran
@@ -196,7 +196,7 @@ std::map<std::string, std::string> finished_scenes(const std::vector<RunSpec>& r
 
 // Whether the sweep's config file still has the keys and values the sweep's hash covers: the
 // children read the file, so an edit while the sweep runs would give runs of another sweep under
-// this one's hash. Sets w.config_error (and halts) when it does not.
+// this one's hash. Sets w.changed_error (and halts) when it does not.
 bool config_kept(SweepPool& w, const RunSpec& r) {
   if (w.s.config.empty()) return true;
   std::string now;

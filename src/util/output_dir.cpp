@@ -58,22 +58,20 @@ struct Slot {
 Slot g_slots[kSlots];
 static_assert(std::atomic<int>::is_always_lock_free);
 
-// SIGINT, SIGTERM, SIGHUP, and the others whose default action ends the process (SIGQUIT, SIGUSR1
-// ...: they left the partial directory, without a word); each only while it has that default. An
-// ignored signal stays ignored (SIGINT of a background job in a script, SIGHUP under nohup), and a
-// program's own handler stays its own: Python's SIGINT raises KeyboardInterrupt and the run goes on,
-// so removing its directory under it made the run fail writing (kStopSignals).
-constexpr const int (&kSignals)[kNumStopSignals] = kStopSignals;
-constexpr int kNumSignals = kNumStopSignals;
+// The handler takes kStopSignals: SIGINT, SIGTERM, SIGHUP, and the others whose default action ends
+// the process (SIGQUIT, SIGUSR1 ...: they left the partial directory, without a word); each only
+// while it has that default. An ignored signal stays ignored (SIGINT of a background job in a
+// script, SIGHUP under nohup), and a program's own handler stays its own: Python's SIGINT raises
+// KeyboardInterrupt and the run goes on, so removing its directory under it made the run fail writing.
 
 std::mutex g_install_mutex;  // guards g_active and the saved actions (never taken by the handler)
 int g_active = 0;
-struct sigaction g_old[kNumSignals] {};
-bool g_installed[kNumSignals] = {};
+struct sigaction g_old[kNumStopSignals] {};
+bool g_installed[kNumStopSignals] = {};
 
 int signal_slot(int sig) {
-  for (int k = 0; k < kNumSignals; ++k)
-    if (kSignals[k] == sig) return k;
+  for (int k = 0; k < kNumStopSignals; ++k)
+    if (kStopSignals[k] == sig) return k;
   return 0;
 }
 
@@ -167,12 +165,12 @@ int slot_claim(const std::string& tmp, const std::string& shown) {
       struct sigaction sa {};
       sa.sa_handler = on_signal;
       sigemptyset(&sa.sa_mask);
-      for (int sig : kSignals) sigaddset(&sa.sa_mask, sig);
-      // Only at the default action (above, kSignals).
-      for (int k = 0; k < kNumSignals; ++k) {
-        sigaction(kSignals[k], nullptr, &g_old[k]);
+      for (int sig : kStopSignals) sigaddset(&sa.sa_mask, sig);
+      // Only at the default action (above, kStopSignals).
+      for (int k = 0; k < kNumStopSignals; ++k) {
+        sigaction(kStopSignals[k], nullptr, &g_old[k]);
         g_installed[k] = (g_old[k].sa_flags & SA_SIGINFO) == 0 && g_old[k].sa_handler == SIG_DFL;
-        if (g_installed[k]) sigaction(kSignals[k], &sa, nullptr);
+        if (g_installed[k]) sigaction(kStopSignals[k], &sa, nullptr);
       }
     }
     s.state.store(kWriting);
@@ -186,8 +184,8 @@ void slot_release(int i) {
   g_slots[i].state.store(kFree);
   const std::lock_guard<std::mutex> lock(g_install_mutex);
   if (--g_active == 0) {
-    for (int k = 0; k < kNumSignals; ++k) {
-      if (g_installed[k]) sigaction(kSignals[k], &g_old[k], nullptr);
+    for (int k = 0; k < kNumStopSignals; ++k) {
+      if (g_installed[k]) sigaction(kStopSignals[k], &g_old[k], nullptr);
       g_installed[k] = false;
     }
   }
@@ -208,7 +206,7 @@ bool process_running(int pid) {
 SignalsBlocked::SignalsBlocked() {
   sigset_t set;
   sigemptyset(&set);
-  for (int sig : kSignals) sigaddset(&set, sig);
+  for (int sig : kStopSignals) sigaddset(&set, sig);
   pthread_sigmask(SIG_BLOCK, &set, &old_);
 }
 
@@ -781,10 +779,8 @@ void OutputFile::commit() {
   {
     const SignalsBlocked blocked;  // the rename and the state change are not interrupted
     const fs::path p = normal_path(path_);
-    if (const bool there = fs::symlink_status(p, ec).type() != fs::file_type::not_found; !existed_ && there)
-      ec = std::make_error_code(std::errc::file_exists);
-    else if (!existed_) ec = std::error_code(rename_new(tmp_, p), std::generic_category());
-    else fs::rename(tmp_, p, ec);
+    if (existed_) fs::rename(tmp_, p, ec);
+    else ec = std::error_code(rename_new(tmp_, p), std::generic_category());
     if (ec == std::errc::file_exists)
       throw RuntimeError(option_ + " '" + path_ + "' appeared while this ran (another sabench made it meanwhile?): " +
                          "it was not replaced; this file is dropped");
