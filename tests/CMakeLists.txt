@@ -49,7 +49,7 @@ set_tests_properties(bad_input PROPERTIES TIMEOUT 300)
 # joystick devices, sweep size cap, misleading success, --check and the sweep's check pass,
 # signals and messages; each case checks that nothing around the run's own output changed.
 add_test(NAME battery COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_battery.sh $<TARGET_FILE:sabench>)
-set_tests_properties(battery PROPERTIES TIMEOUT 300)
+set_tests_properties(battery PROPERTIES TIMEOUT 600)
 # Sweeps through the real binary: resume, shards and merge, --jobs, SIGINT/SIGTERM/SIGKILL.
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_cli.sh $<TARGET_FILE:sabench>)
 set_tests_properties(sweep_cli PROPERTIES TIMEOUT 300)

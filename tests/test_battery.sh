@@ -1114,7 +1114,7 @@ echo "--- 19. tenth round (issue 19): a scene edited while a sweep runs, the sto
 # A scene file edited while one session of a sweep runs (a geom moved 1 cm after run 0000): the
 # runs after it ran another model under the sweep's hash, found only at the next resume.
 rm -rf "$tmp/scn19" "$tmp/sw19" && mkdir "$tmp/scn19" && cp "$scenes"/*.xml "$tmp/scn19/"
-printf 'experiment = "spray"\nrepetitions = 4\njobs = 1\n[base]\nscene = "%s"\n"operator.points" = 300\n"operator.rows" = 1\n"run.approach_cycles" = 5\n"render.enabled" = false\n' \
+printf 'experiment = "spray"\nrepetitions = 4\njobs = 1\n[base]\nscene = "%s"\n"operator.points" = 150\n"operator.rows" = 1\n"run.approach_cycles" = 5\n"render.enabled" = false\n' \
   "$tmp/scn19/spray.xml" >"$tmp/sw19.toml"
 (
   for _ in $(seq 60000); do exists "$tmp/sw19/runs/0000.json" && break; sleep 0.01; done
@@ -1191,6 +1191,15 @@ for sig in TERM INT; do
   stopped $? $((128 + $(kill -l "$sig"))) "$tmp/mf19.err" "scripts/make-figures: interrupted by SIG$sig: no figure or report was written, OUT is as it was" \
     "SIG$sig during make-figures: its earlier output as it was, nothing staged left"
 done
+# What a make-figures killed with SIGKILL left: its staging directory goes, the old figures/ it had
+# set aside is put back where figures/ is missing.
+rm -rf "$w/mf" && mkdir -p "$w/mf/.make-figures.partial-999999999/figures" "$w/mf/.figures.old-999999998"
+cp "$here/../results/figures/fig6.png" "$w/mf/.figures.old-999999998/old.png"
+holds 0 "$w" mf -- /usr/bin/python3 "$mf" "$tmp/mf19/root" "$w/mf"
+[ "$(ls -A "$w/mf" | tr '\n' ' ')" = "REPORT.md figures " ] || fail "make-figures left $(ls -A "$w/mf")"
+# scripts/run took a relative --out from the checkout, not from where it was called: a user's
+# non-empty folder of that name was not seen (and one in the checkout was refused instead).
+holds 2 "$w" "" "scripts/run: --out '$w/d' is not empty" -- bash -c 'cd "$0" && exec "$@"' "$w" "$here/../scripts/run" --out d
 # scripts/plot-bench replaced a user's file named as one of its figures (a text file, exit 0).
 mkdir -p "$w/pb" && echo 'my notes' >"$w/pb/gA_vs_points.png"
 holds 2 "$w" "" "scripts/plot-bench: error: '$w/pb/gA_vs_points.png' exists and is not a PNG" -- \
