@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
@@ -21,6 +22,15 @@ namespace {
 
 using Ipopt::Index;
 using Ipopt::Number;
+
+// Debian's MUMPS (sequential, libmpiseq) keeps its state in Fortran module variables: two solves at
+// once in one process (two threads of the Python module's sabench.run) crashed in DMUMPS_LOAD_INIT.
+// One MUMPS call at a time per process (a solve makes or uses its instance, an application's
+// destruction ends it); a sweep's runs are processes of their own.
+std::mutex& mumps_mutex() {
+  static std::mutex m;
+  return m;
+}
 
 // Adapts a Problem to Ipopt's TNLP for one solve.
 class Nlp final : public Ipopt::TNLP {
@@ -273,9 +283,13 @@ void probe(const SolverParams& p) {
                             "print_options_documentation", "max_iter", "derivative_test"})
     q.ipopt.erase(quiet);
   q.max_iter = 100;
-  const Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // raw pointer: own it
-  configure(*app, q);
-  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(new Probe));
+  Ipopt::ApplicationReturnStatus st{};
+  {
+    const std::lock_guard<std::mutex> mumps(mumps_mutex());  // the application is destroyed under it too
+    const Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // raw pointer: own it
+    configure(*app, q);
+    st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(new Probe));
+  }
   // Algorithmic outcomes (a limit, an infeasible point) are the options' business; from
   // Invalid_Problem_Definition (-11) on, Ipopt could not set up the solve at all.
   if (st > Ipopt::Invalid_Problem_Definition) return;
@@ -306,6 +320,13 @@ class IpoptSolver final : public Solver {
     configure(*app_, p);
   }
 
+  ~IpoptSolver() override {
+    const std::lock_guard<std::mutex> mumps(mumps_mutex());
+    app_ = nullptr;
+  }
+  IpoptSolver(const IpoptSolver&) = delete;
+  IpoptSolver& operator=(const IpoptSolver&) = delete;
+
   const char* name() const override { return "ipopt"; }
 
   void reset() override {
@@ -320,7 +341,11 @@ class IpoptSolver final : public Solver {
     nlp_->timed_out = false;
     nlp_->deadline = params_.time_limit > 0 ? thread_cpu_s() + params_.time_limit : 0;
     app_->Options()->SetStringValue("warm_start_init_point", nlp_->have_duals ? "yes" : "no");
-    const Ipopt::ApplicationReturnStatus st = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(nlp_));
+    Ipopt::ApplicationReturnStatus st{};
+    {
+      const std::lock_guard<std::mutex> mumps(mumps_mutex());
+      st = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(nlp_));
+    }
 
     SolveStats s;
     s.status = status_word(st, nlp_->timed_out);
