@@ -74,7 +74,15 @@ int GoalPredictor::update(const OperatorView& v, int held, const Vec3& phi, cons
   }
   restart_ = false;
   double top = -INFINITY;
-  for (std::size_t k = 0; k < n; ++k) top = std::max(top, logp_[k]);
+  bool nan = false;
+  for (std::size_t k = 0; k < n; ++k) top = std::max(top, logp_[k]), nan = nan || std::isnan(logp_[k]);
+  // Evidence that rules out every goal (each advantage infinite: a point beyond the range of
+  // doubles, e.g. operator.gain = 1e300) or is no number tells nothing: the uniform prior again.
+  if (nan || top == -INFINITY) {
+    top = -std::log(static_cast<double>(m));
+    for (std::size_t k = 0; k < n; ++k)
+      if (!v.placed[k]) logp_[k] = top;
+  }
   double z = 0;
   for (std::size_t k = 0; k < n; ++k)
     if (!v.placed[k]) z += std::exp(logp_[k] - top);

@@ -176,7 +176,10 @@ Vec3 OperatorModel::bias(double lateral, double depth) {
 
 double OperatorModel::sigma_perc(const Vec3& n) const {
   const double c2 = std::pow(n.dot(w_), 2);
-  return std::sqrt(p_.sigma_lateral * p_.sigma_lateral * (1 - c2) + p_.sigma_depth * p_.sigma_depth * c2);
+  const double s2 = p_.sigma_lateral * p_.sigma_lateral * (1 - c2) + p_.sigma_depth * p_.sigma_depth * c2;
+  if (std::isfinite(s2)) return std::sqrt(s2);
+  // The squares of a spread of 1e300 m overflow (and inf * 0 made the margin NaN): hypot does not.
+  return std::hypot(p_.sigma_lateral * std::sqrt(std::max(0.0, 1 - c2)), p_.sigma_depth * std::sqrt(std::max(0.0, c2)));
 }
 
 // The draws are named: the arguments of one call are evaluated in an unspecified order (gcc right
