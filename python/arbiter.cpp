@@ -4,6 +4,7 @@
 // ArbiterInput (phi_t, h_t, g_H(h_t), the task's policy as far as asked) and returns u_t: three
 // numbers. The orientation goal is the operator's (as direct control's); g_A is recorded as
 // u_t - g_H(h_t), the part of u_t that is not the operator's.
+#include <algorithm>
 #include <array>
 #include <deque>
 #include <utility>
@@ -15,6 +16,7 @@
 #include "arbiter/arbiter.hpp"
 #include "bind.hpp"
 #include "util/error.hpp"
+#include "util/keys.hpp"
 #include "util/registry.hpp"
 
 namespace sa::py {
@@ -116,11 +118,19 @@ void register_arbiter(const std::string& name, const pyb::function& fn, const st
     }
   if (name.empty() || name.find_first_of(" \t\n\"'=") != std::string::npos)
     throw InputError("register_arbiter: name '" + name + "': expected a word (it becomes a value of mode)");
-  if (Registry<ArbiterDef>::find(name))
-    throw InputError("register_arbiter: '" + name + "' is a built-in arbiter (" + Registry<ArbiterDef>::list() +
+  if (Registry<ArbiterDef>::find(name)) {
+    // The built-in ones only: the registry holds the Python arbiters registered so far too.
+    std::vector<std::string> built_in;
+    for (const std::string& n : Registry<ArbiterDef>::names())
+      if (std::none_of(slots().begin(), slots().end(), [&](const PythonArbiterDef& d) { return d.name == n; }))
+        built_in.push_back(n);
+    throw InputError("register_arbiter: '" + name + "' is a built-in arbiter (" + join(built_in) +
                      "): choose another name");
+  }
   if (slots().size() >= kSlots)
-    throw InputError("register_arbiter: at most " + std::to_string(kSlots) + " Python arbiters in one process");
+    throw InputError("register_arbiter: at most " + std::to_string(kSlots) + " Python arbiters in one process, and " +
+                     std::to_string(kSlots) +
+                     " are registered: registering one of their names again replaces its function");
   slots().push_back({name, meaning.empty() ? "a Python arbiter" : meaning, fn, need_bits(policy), assists});
   const PythonArbiterDef& d = slots().back();
   arbiter_register(kSlotDefs[slots().size() - 1](d.name.c_str(), d.meaning.c_str()));

@@ -74,6 +74,11 @@ class _Env:
     def reset(self, *, seed=None, options=None):
         """A new episode from the home posture; seed: the trial's seed, default the last one plus 1
         (1 at first). Returns (observation, info)."""
+        # Gymnasium's options are the environment's own: this one has none (its configuration is
+        # the constructor's), and options={"task.objects": 2} was ignored in silence.
+        if options is not None and not (isinstance(options, dict) and not options):
+            raise _sabench.InputError(f"reset: options {str(options)[:60]!r}: this environment takes none (None or "
+                                      f"{{}}); its configuration is {type(self).__name__}(seat, config)'s")
         if seed is None:
             seed = 1 if self._seed is None else self._seed + 1
         self._seed = seed_int(seed)

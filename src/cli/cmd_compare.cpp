@@ -22,13 +22,6 @@ struct CompareArgs {
   bool update = false;
 };
 
-// Where the finite, non-NaN option values are checked (CLI11's Range lets NaN through).
-void finite_check(double v, const char* option, double lo) {
-  if (!(v >= lo) || !std::isfinite(v))
-    throw InputError(std::string(option) + " " + std::to_string(v) + ": expected a finite number of at least " +
-                     std::to_string(lo));
-}
-
 // The committed reference: results/ of sabench's data directory (util/data_dir.hpp), so that compare
 // finds it from any working directory, in a checkout's build or an installed copy.
 std::string default_reference() {
@@ -41,11 +34,11 @@ std::string default_reference() {
 
 void run_compare(CompareArgs a) {
   if (a.ref.empty()) a.ref = default_reference();
-  finite_check(a.o.rel_tol, "--rel-tol", 0);
-  finite_check(a.o.timing_band, "--timing-band", 1);
+  compare_root_check(a.fresh);
   // Every path this writes is checked before anything is compared or written (exit 2 writes nothing).
   if (!a.report.empty()) output_file_check(a.report, kReportFormat, "--report");
   if (a.update) output_dir_check(a.ref, OutputKind::Reference);
+  compare_root_check(a.ref);
   if (a.update && !a.report.empty() && !path_inside(a.ref, a.report).empty())
     throw InputError("--report '" + a.report + "' is inside the reference '" + a.ref +
                      "' that --update writes: give a path outside it; nothing was changed");
@@ -108,10 +101,10 @@ void add_compare_command(CLI::App& app) {
       ->type_name("DIR");
   cmd->add_option("--rel-tol", args->o.rel_tol,
                   "Relative tolerance for values (floating point of another CPU or build)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(number_arg(0, 1))
       ->capture_default_str();
   cmd->add_option("--timing-band", args->o.timing_band, "Timings within this factor of the reference count as in band")
-      ->check(CLI::Range(1.0, 1e6))
+      ->check(number_arg(1, 1e6))
       ->capture_default_str();
   cmd->add_option("--report", args->report,
                   "Also write the table to this Markdown file (.md; new, or a report sabench wrote)")

@@ -176,6 +176,20 @@ CLI::Validator int_arg(long long lo, long long hi) {
       "INT in [" + std::to_string(lo) + " - " + std::to_string(hi) + "]");
 }
 
+CLI::Validator number_arg(double lo, double hi) {
+  const std::string range = "expected a finite number from " + value_text(lo) + " to " + value_text(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& s) -> std::string {
+        double v = 0;
+        const auto [end, err] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || err != std::errc() || end != s.data() + s.size())
+          return "value '" + text_cut(s) + "': " + range;
+        if (!(v >= lo && v <= hi)) return "value " + text_cut(s) + " is out of range: " + range;
+        return "";
+      },
+      "NUMBER in [" + value_text(lo) + " - " + value_text(hi) + "]");
+}
+
 CLI::Validator choice_arg(const std::vector<std::string>& names, const std::string& what) {
   const std::string list = join(names);
   return CLI::Validator(

@@ -54,6 +54,9 @@ CLI::Validator regular_file_arg();
 // A whole number from lo to hi (use with transform: it passes the number on as read, in decimal), e.g. "value 0 is out
 // of range: expected an integer from 1 to 1920".
 CLI::Validator int_arg(long long lo, long long hi);
+// A finite number from lo to hi, said as int_arg says it (CLI11's Range: "Value -1 not in range
+// 0.000000 to 1.000000", and NaN let through).
+CLI::Validator number_arg(double lo, double hi);
 
 // One of names, e.g. "'modulaton' is not a mode (did you mean modulation?): expected one of ...".
 CLI::Validator choice_arg(const std::vector<std::string>& names, const std::string& what);

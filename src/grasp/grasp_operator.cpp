@@ -45,6 +45,10 @@ void grasp_source_keys(KeyVisitor& v, GraspSourceParams& p) {
 std::unique_ptr<CommandSource> command_source_make(const GraspSourceParams& p, const OperatorParams& op,
                                                    const GraspScene& scene, const std::vector<int>& order, double dt,
                                                    std::uint64_t seed, const OperatorSetting& setting) {
+  // A log given to another source was ignored in silence: the run was the simulated operator's.
+  if (!p.log.empty() && p.source != "replay")
+    throw InputError("key 'operator.log' = \"" + text_cut(p.log) + "\" is replayed only with operator.source = " +
+                     "\"replay\", and operator.source is \"" + p.source + "\": set it (--log FILE sets both)");
   if (p.source == "replay") {
     if (p.log.empty())
       throw InputError("key 'operator.source' = \"replay\" needs operator.log = \"FILE.csv\" (a command log)");

@@ -141,12 +141,19 @@ SweepComparison compare_sweep(const std::string& name, const std::string& fresh,
   c.sweep = name;
   const std::string a = fresh + "/" + name, b = ref + "/" + name;
   const bool in_new = fs::exists(a + "/sweep.json"), in_ref = fs::exists(b + "/sweep.json");
+  // The side there is shows its runs (the table said 0 / 0 for a new sweep of 2 runs).
+  const auto rows = [](const std::string& dir) {
+    const std::string f = dir + "/runs.csv";
+    return fs::is_regular_file(f) ? static_cast<int>(table_load(f).rows.size()) : 0;
+  };
   if (!in_ref) {
     c.status = "new (no reference)";
     c.missing.push_back("the reference has no sweep " + name);
+    if (in_new) c.runs_new = rows(a);
     return c;
   }
   if (!in_new) {
+    c.runs_ref = rows(b);
     c.status = "not run";
     c.missing.push_back("the run has no sweep " + name);
     return c;
@@ -291,6 +298,14 @@ DirLock reference_lock(const std::string& ref, bool update) {
     throw RuntimeError("compare: the reference '" + ref + "': cannot lock: " + std::strerror(err));
   }
   return DirLock(fd);
+}
+
+void compare_root_check(const std::string& root) {
+  if (fs::exists(root + "/sweep.json"))
+    throw InputError("compare: '" + root +
+                     "' is a sweep directory, not a root of sweep directories: compare takes roots that hold "
+                     "sweeps by name (ROOT/NAME/sweep.json, as reproduce --out writes), one for the run and one "
+                     "for the reference");
 }
 
 Comparison reference_compare(const std::string& fresh, const std::string& ref, const CompareOptions& o) {

@@ -52,6 +52,10 @@ struct Comparison {
 [[nodiscard]] DirLock reference_lock(const std::string& ref, bool update);
 
 // Compares the sweeps of the reproduce root `fresh` with those of the reference root `ref`.
+// A root of compare (a run's or the reference's) that is a sweep directory itself, one level too
+// deep, is bad input: compare takes roots holding sweeps by name.
+void compare_root_check(const std::string& root);
+
 Comparison reference_compare(const std::string& fresh, const std::string& ref, const CompareOptions& o = {});
 
 // Writes the reference of the reproduce root `fresh` into `ref` (the files above): built beside

@@ -69,9 +69,16 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
       throw InputError("merge: '" + d + "' comes from a different sweep (" + info->value("sweep", "?") + ", hash " +
                        info->value("hash", "?") + ") than '" + inputs.front() + "' (" + first.value("sweep", "?") +
                        ", hash " + first.value("hash", "?") + "); only shards of one sweep can be merged");
+    // The --quick form whose overrides change no run has the sweep's hash: the same runs, but the
+    // merged directory would record one form, and its resume would name that one.
+    if (const bool q = info->value("quick", false); q != first.value("quick", false))
+      throw InputError("merge: '" + (q ? d : inputs.front()) + "' is the sweep's --quick form and '" +
+                       (q ? inputs.front() : d) +
+                       "' is not (its [quick] overrides change no run, so both have the hash " +
+                       first.value("hash", "?") + "): merge shards of one form");
     // What the hash defines is the same in every shard: a field that differs was edited, and the
     // merge would take whichever input came first.
-    for (const char* k : {"experiment", "runs", "quick"})
+    for (const char* k : {"experiment", "runs"})
       if (info->value(k, nlohmann::json()) != first.value(k, nlohmann::json()))
         throw InputError("merge: '" + d + "/sweep.json' and '" + inputs.front() +
                          "/sweep.json' have the same hash but "

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -85,8 +86,21 @@ class Parser {
     const toml::table* t = n.as_table();
     if (!t) fail(&n, where, "expected a table of config keys, e.g. [" + where + "] followed by key = value lines");
     std::vector<Assignment> out;
-    leaves(*t, "", [&](const std::string& key, const toml::node& v) { out.push_back({key, text(v)}); });
+    leaves(*t, "", [&](const std::string& key, const toml::node& v) {
+      config_key_check(v, where, key);
+      out.push_back({key, text(v)});
+    });
     return out;
+  }
+
+  // A sweep file's own key below a table header is in that table (TOML): `repetitions = 3` after
+  // [base] was refused by the run as "unknown key 'repetitions'".
+  void config_key_check(const toml::node& v, const std::string& where, const std::string& key) const {
+    if (std::find(kTopKeys.begin(), kTopKeys.end(), key) != kTopKeys.end())
+      fail(&v, where + "." + key,
+           "a key of the sweep file itself, not a config key: put it above the first table header (in TOML "
+           "every key after [" +
+               where + "] belongs to it)");
   }
 
   std::int64_t integer(const toml::table& root, const std::string& key, std::int64_t fallback, std::int64_t lo,
@@ -217,6 +231,7 @@ std::vector<GridAxis> sweep_grid(const Parser& p, const toml::table& root) {
   if (t->empty())
     p.fail(n, "grid", "the grid is empty: give at least one key with a list of values, or leave [grid] out");
   p.leaves(*t, "", [&](const std::string& key, const toml::node& v) {
+    p.config_key_check(v, "grid", key);
     const toml::array* a = v.as_array();
     if (!a) p.fail(&v, "grid." + key, "expected a list of values, e.g. [" + Parser::text(v) + "]");
     if (a->empty()) p.fail(&v, "grid." + key, "the list is empty: expected at least one value");
@@ -240,6 +255,7 @@ std::vector<GridAxis> sweep_grid(const Parser& p, const toml::table& root) {
 std::vector<std::vector<Assignment>> sweep_cases(const Parser& p, const toml::table& root,
                                                  const std::vector<GridAxis>& grid) {
   std::vector<std::vector<Assignment>> cases;
+  std::map<std::string, std::size_t> seen;  // a case's sorted assignments -> its number (from 1)
   if (const toml::node* n = root.get("cases")) {
     const toml::array* a = n->as_array();
     if (!a || !a->is_array_of_tables() || a->empty())
@@ -250,6 +266,15 @@ std::vector<std::vector<Assignment>> sweep_cases(const Parser& p, const toml::ta
       for (const auto& as : c)
         if (std::any_of(grid.begin(), grid.end(), [&](const GridAxis& g) { return g.key == as.key; }))
           p.fail(&e, "cases", "key '" + as.key + "' is in both [grid] and [[cases]]");
+      // Two cases of the same keys and values are one run twice (as a grid value listed twice).
+      std::vector<std::string> sets;
+      for (const auto& as : c) sets.push_back(as.set());
+      std::sort(sets.begin(), sets.end());
+      const std::string same = join(sets, ", ");
+      if (const auto [it, added] = seen.emplace(same, cases.size() + 1); !added)
+        p.fail(&e, "cases",
+               "case " + std::to_string(cases.size() + 1) + " is case " + std::to_string(it->second) + " again (" +
+                   text_cut(same) + ")");
       cases.push_back(std::move(c));
     }
   }

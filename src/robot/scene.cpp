@@ -126,7 +126,24 @@ int scene_id(const mjModel* m, mjtObj type, const std::string& name) {
                        : type == mjOBJ_ACTUATOR ? "actuator"
                        : type == mjOBJ_KEY      ? "keyframe"
                                                 : "element";
-    throw InputError(scene_name(m) + " has no " + kind + " named '" + name + "'");
+    // What it has: a camera or keyframe is the user's choice (render.camera, render.keyframe).
+    const int n = type == mjOBJ_SITE       ? m->nsite
+                  : type == mjOBJ_JOINT    ? m->njnt
+                  : type == mjOBJ_BODY     ? m->nbody
+                  : type == mjOBJ_GEOM     ? m->ngeom
+                  : type == mjOBJ_CAMERA   ? m->ncam
+                  : type == mjOBJ_ACTUATOR ? m->nu
+                  : type == mjOBJ_KEY      ? m->nkey
+                                           : 0;
+    std::string names;
+    int named = 0;
+    for (int i = 0; i < n; ++i)
+      if (const char* s = mj_id2name(m, type, i); s && *s && ++named <= 10)
+        names += (names.empty() ? "" : ", ") + std::string(s);
+    throw InputError(scene_name(m) + " has no " + kind + " named '" + text_cut(name) + "': expected " +
+                     (named == 0
+                          ? std::string("none (it has no named ") + kind + ")"
+                          : "one of " + names + (named > 10 ? ", ... (" + std::to_string(named) + " in all)" : "")));
   }
   return id;
 }

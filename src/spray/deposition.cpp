@@ -17,8 +17,10 @@ SprayGrid::SprayGrid(const Rect& r, double cell) {
   const double cells_u = std::max(1.0, std::round((r.u_max - r.u_min) / cell));
   const double cells_v = std::max(1.0, std::round((r.v_max - r.v_min) / cell));
   if (!(cell > 0) || cells_u * cells_v > 1e7)
-    throw InputError("deposition: cell " + std::to_string(cell) + " m gives too many cells for the wall (" +
-                     std::to_string(cells_u * cells_v) + "); expected at most 10^7");
+    throw InputError("key 'deposition.cell': " + value_text(cell) + " m gives " +
+                     std::to_string(static_cast<long long>(cells_u * cells_v)) + " cells on the wall (" +
+                     value_text(r.u_max - r.u_min) + " m by " + value_text(r.v_max - r.v_min) +
+                     " m): expected at most 10^7 cells");
   nu = static_cast<int>(cells_u);
   nv = static_cast<int>(cells_v);
   u0 = r.u_min;

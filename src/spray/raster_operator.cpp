@@ -26,7 +26,10 @@ std::vector<Vec2> raster_corners(const Rect& target, const RasterParams& p) {
   const double u0 = target.u_min + p.margin, u1 = target.u_max - p.margin;
   const double v_top = target.v_max - p.margin, v_bottom = target.v_min + p.margin;
   if (u1 <= u0 || v_top < v_bottom)
-    throw InputError("operator.margin = " + std::to_string(p.margin) + ": larger than half the target area");
+    throw InputError("key 'operator.margin': " + value_text(p.margin) +
+                     " m leaves no raster: expected less than half the target's width and at most half its height (" +
+                     value_text(target.u_max - target.u_min) + " m by " + value_text(target.v_max - target.v_min) +
+                     " m)");
   std::vector<Vec2> corners;
   for (int r = 0; r < p.rows; ++r) {
     const double v = p.rows == 1 ? 0.5 * (v_top + v_bottom) : v_top - r * (v_top - v_bottom) / (p.rows - 1);

@@ -233,9 +233,18 @@ class SprayRun final : public ExperimentJob {
     std::string bad;
     for (const char* k : {"coverage", "overlap_thickness", "overlap_passes", "thickness_cv", "overspray"})
       if (!end_.unstable() && !j_["coverage"][k].is_number()) bad += (bad.empty() ? "" : ", ") + std::string(k);
-    if (!bad.empty())
-      throw RuntimeError("the job's metrics are not finite (" + bad + "): nothing was written to '" + out.final_path() +
-                         "'");
+    if (!bad.empty()) {
+      // Why, from what is defined: the shares of sprayed cells need one, the CV material on the target.
+      const nlohmann::json& c = j_["coverage"];
+      const auto m = [&](const char* k) { return c[k].is_number() ? value_text(c[k].get<double>()) + " m" : "?"; };
+      std::string why;
+      if (c["sprayed_cells"] == 0)
+        why = "no cell got 0.1% of the target thickness h* = " + m("target_thickness_m") + " (the thickest " +
+              m("thickness_max_m") + "; coverage.target_thickness, or a spot of task.psi smaller than deposition.cell)";
+      else if (!c["thickness_cv"].is_number()) why = "the target got no material";
+      throw RuntimeError("the job's metrics are not finite (" + bad + ")" + (why.empty() ? "" : ": " + why) +
+                         "; nothing was written to '" + out.final_path() + "'");
+    }
     write_text(out.file("timing.csv"), timing_csv(reps_));
     j_["timing"] = timing_json(reps_);
     return j_;

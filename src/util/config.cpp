@@ -325,7 +325,9 @@ void Config::set(const std::string& assignment) {
     throw InputError("--set '" + text_cut(assignment) +
                      "': expected key=value with a dotted key, e.g. --set task.psi=0.3");
   const std::string text = assignment.substr(eq + 1);
-  if (text.empty()) throw InputError("--set '" + text_cut(assignment) + "': the value is empty");
+  if (text.empty())
+    throw InputError("--set '" + text_cut(assignment) + "': the value is empty: expected a value (an empty string is " +
+                     "written --set '" + text_cut(key) + "=\"\"')");
   const std::string origin = "--set " + text_cut(assignment);
 
   toml::table parsed;
