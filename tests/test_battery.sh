@@ -357,8 +357,8 @@ printf 'experiment = "spray"\n[grid]\n"task.psi" = [0.2]\n[grid.task]\npsi = [0.
 holds 2 "$w" "" "task.psi" "given twice" -- "$sabench" sweep "$tmp/twice.toml" --out "$w/x"
 printf 'experiment = "spray"\nconfig = "/dev/null"\n' >"$tmp/devnull.toml"
 holds 2 "$w" "" "'/dev/null' is a character device: expected a regular file" -- "$sabench" sweep "$tmp/devnull.toml" --out "$w/x"
-holds 2 "$w" "" "--rel-tol nan: expected a finite number" -- "$sabench" compare "$tmp/F" "$R" --rel-tol nan
-holds 2 "$w" "" "--timing-band nan: expected a finite number" -- "$sabench" compare "$tmp/F" "$R" --timing-band nan
+holds 2 "$w" "" "--rel-tol: value nan is out of range: expected a finite number from 0.0 to 1.0" -- "$sabench" compare "$tmp/F" "$R" --rel-tol nan
+holds 2 "$w" "" "--timing-band: value nan is out of range: expected a finite number from 1.0 to 1000000.0" -- "$sabench" compare "$tmp/F" "$R" --timing-band nan
 big=$(head -c 100000 /dev/zero | tr '\0' x)
 cases=$((cases + 1))
 err=$("${spray[@]}" --set "task.psi=$big" --out "$w/x" 2>&1 >/dev/null)
@@ -1230,6 +1230,149 @@ t.join()
 assert fired and fired[0] < done - 0.5, f"the timer fired {fired[0] - done:+.2f} s after the run returned"
 PY
   holds 0 "$w" "" -- pyrun "$tmp/gil19.py"
+fi
+
+echo "--- 20. tenth round (issue 19, the helper's cases): every key at its ends, spellings, options, replays, Python threads"
+# Keys at the ends of their ranges (sabench config --format json, each at its minimum, maximum and
+# beyond): in range, a value the run cannot use is named by its key and said as a number (a margin
+# of 1e300 m printed 300 digits; a cell of 0.1 mm named no key).
+holds 2 "$w" "" "--set operator.margin=1e300: key 'operator.margin': 1e+300 m leaves no raster" "(0.6 m by 0.5 m)" -- \
+  "${spray[@]}" --set operator.margin=1e300 --out "$w/x"
+holds 2 "$w" "" "--set deposition.cell=0.0001: key 'deposition.cell': 0.0001 m gives 120000000 cells" "at most 10^7 cells" -- \
+  "${spray[@]}" --set deposition.cell=0.0001 --out "$w/x"
+# A job whose overlap is undefined (no cell sprayed to 0.1% of h*) says why (it named the metrics only).
+holds 1 "$w" "" "the job's metrics are not finite (overlap_thickness, overlap_passes): no cell got 0.1% of the target thickness h* = 1.0 m" \
+  "nothing was written to '$w/x'" -- "${spray[@]}" --set coverage.target_thickness=1 --out "$w/x"
+holds 1 "$w" "" "no cell got 0.1% of the target thickness" "a spot of task.psi smaller than deposition.cell" -- \
+  "${spray[@]}" --set task.psi=0.001 --out "$w/x"
+# In range, beyond the range of doubles: the operator's point at 1e298 m made the MaxEnt predictor's
+# confidence NaN (every advantage infinite), a spread of 1e300 m the margin NaN (inf * 0).
+g20=(--set task.objects=1 --set run.time_limit=1 --set run.trials=1 --set render.enabled=false --quiet)
+for kv in operator.gain=1e300 task.cost_to_go.apply_time=1e300 operator.sigma_lateral=1e300 operator.sigma_depth=1e300; do
+  rm -rf "$tmp/g20"
+  holds 0 "$w" "" -- "$sabench" grasp "${g20[@]}" --set "$kv" --out "$tmp/g20"
+  cases=$((cases + 1))
+  if grep -Eq '(^|,)-?nan(,|$)' "$tmp/g20/trial_1.csv"; then fail "$kv: NaN in trial_1.csv: $(grep -m1 nan "$tmp/g20/trial_1.csv" | cut -c1-200)"
+  else echo "ok: $kv: no NaN in the trial's record"; fi
+done
+# A command log's velocity of 1e300 m/s: the same (only the documented columns of a replay are nan).
+rm -rf "$tmp/g20" "$tmp/g20r"
+"$sabench" grasp "${g20[@]}" --out "$tmp/g20" >/dev/null 2>&1
+awk -F, 'BEGIN { OFS = "," } /^0\.04/ { $2 = "1e300" } { print }' "$tmp/g20/commands_1.csv" >"$tmp/big20.csv"
+holds 0 "$w" "" -- "$sabench" grasp "${g20[@]}" --log "$tmp/big20.csv" --out "$tmp/g20r"
+cases=$((cases + 1))
+pc20=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "predicted_confidence") c = i; next } { print $c }' "$tmp/g20r/trial_1.csv")
+if [ -z "$pc20" ] || grep -q nan <<<"$pc20"; then
+  fail "a replay at 1e300 m/s: predicted_confidence $(sort <<<"$pc20" | uniq -c | head -3)"
+else echo "ok: a replay at 1e300 m/s: predicted_confidence finite"; fi
+# A command log given to the simulated operator was ignored in silence (exit 0, no replay).
+holds 2 "$w" "" "--set operator.log=$tmp/big20.csv: key 'operator.log'" "is replayed only with operator.source = \"replay\"" \
+  -- "$sabench" grasp "${g20[@]}" --set "operator.log=$tmp/big20.csv" --out "$w/x"
+# Names in another case are suggested (task.PSI, MODULATION and SPRAY were 3 to 10 edits away).
+holds 2 "$w" "" "--set task.PSI=0.3: unknown key 'task.PSI' (did you mean task.psi?)" -- "${spray[@]}" --set task.PSI=0.3 --out "$w/x"
+holds 2 "$w" "" "--mode: 'MODULATION' is not a mode (did you mean modulation?)" -- "${spray[@]}" --mode MODULATION --out "$w/x"
+holds 2 "$w" "" "'SPRAY' is not a subcommand (did you mean spray?)" -- "$sabench" SPRAY --out "$w/x"
+# An empty value says how an empty string is written; a missing camera or keyframe what there is.
+holds 2 "$w" "" "--set 'render.camera=': the value is empty" "an empty string is written --set 'render.camera=\"\"'" -- \
+  "${spray[@]}" --set render.camera= --out "$w/x"
+holds 2 "$w" "" "has no camera named 'nosuch': expected one of overview" -- "$sabench" render --camera nosuch --out "$w/x.png"
+holds 2 "$w" "" "has no keyframe named 'nosuch': expected one of home" -- \
+  "$sabench" render --scene grasp --set render.keyframe=nosuch --out "$w/x.png"
+# compare's number options said as the integer options are (was CLI11's "Value -1 not in range 0.000000 to 1.000000").
+for v in -1 inf 2; do
+  holds 2 "$w" "" "--rel-tol: value $v is out of range: expected a finite number from 0.0 to 1.0" -- "$sabench" compare "$tmp/F" "$R" --rel-tol "$v"
+done
+holds 2 "$w" "" "--rel-tol: value 'abc': expected a finite number from 0.0 to 1.0" -- "$sabench" compare "$tmp/F" "$R" --rel-tol abc
+holds 2 "$w" "" "--timing-band: value 0.5 is out of range: expected a finite number from 1.0 to 1000000.0" -- \
+  "$sabench" compare "$tmp/F" "$R" --timing-band 0.5
+# A sweep directory given to compare as a root: "neither holds sweep results" (both did, one level down).
+holds 2 "$w" "" "compare: '$tmp/F/tiny' is a sweep directory, not a root of sweep directories" -- "$sabench" compare "$tmp/F/tiny" "$R"
+holds 2 "$w" "" "compare: '$R/tiny' is a sweep directory" -- "$sabench" compare "$tmp/F" "$R/tiny"
+holds 2 "$w" "" "compare: '$tmp/F/tiny' is a sweep directory" -- "$sabench" compare "$tmp/F/tiny" "$tmp/R20" --update
+# A sweep new to the reference shows its runs (the table said 0 / 0).
+rm -rf "$tmp/F20" && mkdir "$tmp/F20" && cp -r "$tmp/F/tiny" "$tmp/F20/tiny20"
+"$sabench" compare "$tmp/F20" "$R" >"$tmp/stdout" 2>&1
+rc=$?
+cases=$((cases + 1))
+if [ $rc -eq 1 ] && grep -q '^| tiny20 | new (no reference) | 2 / 0 |' "$tmp/stdout"; then echo "ok: [1] a new sweep's runs in compare's table"
+else fail "compare's row of a new sweep: exit $rc, $(grep tiny20 "$tmp/stdout")"; fi
+# Sweep files: a sweep's own key below [base] or in [grid] (TOML puts it into that table: the run
+# refused "unknown key 'repetitions'"), two identical [[cases]] (one run twice, as a grid value listed twice).
+printf 'experiment = "spray"\n[base]\n"operator.points" = 20\nrepetitions = 3\n' >"$tmp/sw20a.toml"
+holds 2 "$w" "" "$tmp/sw20a.toml:4: key 'base.repetitions': a key of the sweep file itself, not a config key" \
+  "put it above the first table header" -- "$sabench" sweep "$tmp/sw20a.toml" --out "$w/x"
+printf 'experiment = "spray"\n[grid]\nseeds = [1, 2]\n' >"$tmp/sw20b.toml"
+holds 2 "$w" "" "$tmp/sw20b.toml:3: key 'grid.seeds': a key of the sweep file itself" -- "$sabench" sweep "$tmp/sw20b.toml" --out "$w/x"
+printf 'experiment = "spray"\n[[cases]]\nmode = "direct"\n"task.psi" = 0.5\n[[cases]]\nmode = "modulation"\n[[cases]]\n"task.psi" = 0.5\nmode = "direct"\n' >"$tmp/sw20c.toml"
+holds 2 "$w" "" "$tmp/sw20c.toml:7: key 'cases': case 3 is case 1 again (mode=\"direct\", task.psi=0.5)" -- \
+  "$sabench" sweep "$tmp/sw20c.toml" --out "$w/x"
+# merge of a sweep and its --quick form with the same runs (the same hash): "one of them was changed
+# after the sweep wrote it", which neither was.
+printf 'experiment = "spray"\n[base]\n"render.enabled" = false\n"operator.points" = 20\n"operator.rows" = 1\n"run.approach_cycles" = 5\n[grid]\nmode = ["direct", "modulation"]\n[quick]\nrepetitions = 1\n' >"$tmp/q20.toml"
+rm -rf "$tmp/q20a" "$tmp/q20b"
+"$sabench" sweep "$tmp/q20.toml" --shard 1/2 --out "$tmp/q20a" --quiet >/dev/null 2>&1
+"$sabench" sweep "$tmp/q20.toml" --shard 2/2 --quick --out "$tmp/q20b" --quiet >/dev/null 2>&1
+holds 2 "$w" "" "merge: '$tmp/q20b' is the sweep's --quick form and '$tmp/q20a' is not" "merge shards of one form" -- \
+  "$sabench" merge "$tmp/q20a" "$tmp/q20b" --out "$w/x"
+if [ -d "$pymod/sabench" ]; then
+  # Two sabench.run at once in two threads (the GIL released since round 10): Debian's MUMPS keeps
+  # its state in Fortran module variables, and the process died ("Fortran runtime error", exit 2).
+  cat >"$tmp/thr20.py" <<PY
+import threading, sabench
+c = {"operator.points": 60, "operator.rows": 1, "run.approach_cycles": 5, "render.enabled": False}
+got = []
+def one():
+    got.append(sabench.run("spray", c).metrics["cycles_digest"])
+def env():
+    e = sabench.SprayEnv("arbiter", c)
+    e.reset(seed=1)
+    while not any(e.step([0.0] * len(e.action_space.low))[2:4]):
+        pass
+    got.append("env")
+ts = [threading.Thread(target=f) for f in (one, one, env)]
+[t.start() for t in ts]
+[t.join() for t in ts]
+digests = [g for g in got if g != "env"]
+assert "env" in got and len(digests) == 2 and digests[0] == digests[1], got
+PY
+  holds 0 "$w" "" -- pyrun "$tmp/thr20.py"
+  # Two runs of one process into one out (two threads): they shared one .NAME.partial-PID, the second
+  # removing the first's in use ("cannot write ... No such file or directory", files of both mixed).
+  cat >"$tmp/same20.py" <<PY
+import json, threading, sabench
+c = {"operator.points": 20, "operator.rows": 1, "run.approach_cycles": 5, "render.enabled": False}
+started, tried, got = threading.Event(), threading.Event(), []
+def hold(x):  # the first run waits in its first cycle, its output directory made, until the second tried
+    if not started.is_set():
+        started.set()
+        tried.wait(60)
+    return x.g_H
+sabench.register_arbiter("hold20", hold, assists=False)
+def first():
+    got.append(sabench.run("spray", dict(c, mode="hold20"), out="$tmp/same20").metrics["mode"])
+def second():
+    started.wait(60)
+    try:
+        sabench.run("spray", c, out="$tmp/same20")
+        got.append("the second ran")
+    except sabench.InputError as e:
+        got.append(str(e))
+    finally:
+        tried.set()
+ts = [threading.Thread(target=f) for f in (first, second)]
+[t.start() for t in ts]
+[t.join() for t in ts]
+assert got[0].startswith("--out '$tmp/same20' is being written by another run of this process"), got
+assert got[1:] == ["hold20"] and json.load(open("$tmp/same20/metrics.json"))["mode"] == "hold20", got
+PY
+  holds 0 "$w" "" -- pyrun "$tmp/same20.py"
+  # reset(options=...) of a config-like dict was ignored in silence.
+  holds 1 "$w" "" "InputError: reset: options \"{'task.objects': 2}\": this environment takes none" -- \
+    py "GraspEnv('operator', {'task.objects': 1}).reset(seed=1, options={'task.objects': 2})"
+  holds 0 "$w" "" -- py "GraspEnv('operator', {'task.objects': 1}).reset(seed=1, options={})"
+  # A built-in name refused, listing the built-in arbiters only (the Python ones were listed as built-in).
+  holds 1 "$w" "" "InputError: register_arbiter: 'direct' is a built-in arbiter (blending, constraint, direct, hindsight, modulation): choose another name" -- \
+    pyrun_c "import sabench; sabench.register_arbiter('p20', lambda x: x.g_H); sabench.register_arbiter('direct', lambda x: x.g_H)"
 fi
 
 finish test_battery

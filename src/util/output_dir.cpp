@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -626,6 +627,11 @@ void output_parents_remove(const std::vector<std::string>& made) {
 
 namespace {
 
+// The partial directories this process writes: two writers of one path in one process (two threads'
+// sabench.run with one out) had one .NAME.partial-PID, the second removing the first's in use.
+std::mutex g_partials_mutex;
+std::set<std::string> g_partials;
+
 // The hidden .NAME.partial-PID sibling of path that an OutputDir or OutputFile writes into: the
 // missing parents made (into made), stale partials of earlier runs removed, the signal handler's
 // slot claimed before the directory exists (a signal then finds nothing to remove). Throws
@@ -637,11 +643,21 @@ std::string partial_make(const std::string& path, const std::string& option, con
   made = output_parents_make(path, option);
   output_dir_remove_stale(p.parent_path().string(), p.filename().string());
   std::string dir = hidden_sibling(p, ".partial-").string();
+  if (const std::lock_guard<std::mutex> lock(g_partials_mutex); !g_partials.insert(dir).second) {
+    output_parents_remove(made);
+    throw InputError(what +
+                     " is being written by another run of this process (another thread): give each run its "
+                     "own path");
+  }
   std::error_code ec;
   fs::remove_all(dir, ec);
   slot = slot_claim(dir, what);
   if (!fs::create_directory(dir, ec) || ec) {
     slot_release(slot);
+    {
+      const std::lock_guard<std::mutex> lock(g_partials_mutex);
+      g_partials.erase(dir);
+    }
     output_parents_remove(made);
     throw RuntimeError(what + ": " + failed + ": " + (ec ? ec.message() : "unknown error"));
   }
@@ -656,6 +672,8 @@ void partial_drop(const std::string& dir, const std::vector<std::string>& made, 
     output_parents_remove(made);
   }
   slot_release(slot);
+  const std::lock_guard<std::mutex> lock(g_partials_mutex);
+  g_partials.erase(dir);
 }
 
 }  // namespace
