@@ -268,6 +268,7 @@ std::vector<std::vector<Assignment>> sweep_cases(const Parser& p, const toml::ta
           p.fail(&e, "cases", "key '" + as.key + "' is in both [grid] and [[cases]]");
       // Two cases of the same keys and values are one run twice (as a grid value listed twice).
       std::vector<std::string> sets;
+      sets.reserve(c.size());
       for (const auto& as : c) sets.push_back(as.set());
       std::sort(sets.begin(), sets.end());
       const std::string same = join(sets, ", ");
