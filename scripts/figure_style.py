@@ -33,16 +33,21 @@ matplotlib.rcParams.update({
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
+def begins_with(path, head):
+    """Whether path is a regular file (not a link) whose first bytes are head: how the scripts know
+    a file they wrote, as sabench knows its own by their signature (util/output_dir.hpp FileFormat)."""
+    if os.path.islink(path) or not os.path.isfile(path):
+        return False
+    with open(path, "rb") as f:
+        return f.read(len(head)) == head
+
+
 def png_refusal(path):
     """Why a figure may not be written at path, or None: what is there must be nothing or a PNG
     (a regular file with PNG's signature), the rule of sabench's `render --out` (a user's text
     file named like a figure was overwritten)."""
-    if not os.path.lexists(path):
+    if not os.path.lexists(path) or begins_with(path, PNG_SIGNATURE):
         return None
-    if not os.path.islink(path) and os.path.isfile(path):
-        with open(path, "rb") as f:
-            if f.read(len(PNG_SIGNATURE)) == PNG_SIGNATURE:
-                return None
     return f"'{path}' exists and is not a PNG: a figure replaces only a PNG; give another directory"
 
 

@@ -162,8 +162,9 @@ bool record_kept(const std::string& path, const nlohmann::json& rec) {
 }
 
 // Every record of dir must be the run of this sweep at its index, and a kept one this sabench's,
-// run with its scene as it compiles now.
-void check_records(const std::string& dir, const SweepFile& s, const std::vector<RunSpec>& runs) {
+// run with its scene as it compiles now. Returns each kept run's scene and its digest.
+std::map<std::string, std::string> check_records(const std::string& dir, const SweepFile& s,
+                                                 const std::vector<RunSpec>& runs) {
   std::map<std::string, std::string> now;  // scene -> its digest now (compiled once)
   const auto scene_kept = [&](const std::string& path) {
     const auto [scene, was] = run_scene((fs::path(path).parent_path() / fs::path(path).stem()).string());
@@ -206,6 +207,7 @@ void check_records(const std::string& dir, const SweepFile& s, const std::vector
         ". Results of two sweep definitions are never mixed: pass another --out, or --fresh to discard the "
         "old results");
   }
+  return now;
 }
 
 // what: how dir is named in messages ("--out 'DIR'"); shared: a reader's lock (merge's inputs),
@@ -277,10 +279,11 @@ std::optional<nlohmann::json> sweep_dir_info(const std::string& dir) {
   return j;
 }
 
-void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vector<RunSpec>& runs, bool fresh) {
-  if (!output_dir_exists(dir, /*follow_link=*/true) || dir_empty(dir)) return;
+std::map<std::string, std::string> sweep_dir_check(const std::string& dir, const SweepFile& s,
+                                                   const std::vector<RunSpec>& runs, bool fresh) {
+  if (!output_dir_exists(dir, /*follow_link=*/true) || dir_empty(dir)) return {};
   if (auto info = sweep_dir_info(dir)) {
-    if (fresh) return;
+    if (fresh) return {};
     if ((*info)["hash"] != s.hash) {
       // The same sweep file's text: what changed is the config file it names (or the --quick form).
       const bool same_text = info->value("text", "") == read_text(s.path) && info->value("quick", false) == s.quick;
@@ -293,8 +296,7 @@ void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vect
                        ". Results of two sweep definitions are never mixed: pass another --out, or --fresh to discard "
                        "the old results");
     }
-    check_records(dir, s, runs);
-    return;
+    return check_records(dir, s, runs);
   }
   // No sweep.json: a sweep directory only if it holds nothing but a sweep's files, and (to be
   // continued) run records of this sweep.
@@ -303,12 +305,12 @@ void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vect
     throw InputError("--out '" + dir +
                      "' is not empty and is not a sabench sweep directory (no sweep.json; it holds '" + f +
                      "'): sabench writes a sweep into a new or empty directory, or continues its own");
-  if (fresh) return;
+  if (fresh) return {};
   if (record_files(dir).empty())
     throw InputError("--out '" + dir +
                      "' has no sweep.json and no run records: nothing shows which sweep it belongs "
                      "to; give a new or empty directory, or --fresh to discard what is there");
-  check_records(dir, s, runs);
+  return check_records(dir, s, runs);
 }
 
 DirLock sweep_dir_lock_input(const std::string& dir, const std::string& reader) {
@@ -320,12 +322,12 @@ DirLock sweep_dir_lock(const std::string& dir) {
   return lock_dir(dir);
 }
 
-void sweep_dir_open(const std::string& dir, const SweepFile& s, const std::vector<RunSpec>& runs, bool fresh,
-                    DirLock& lock) {
+std::map<std::string, std::string> sweep_dir_open(const std::string& dir, const SweepFile& s,
+                                                  const std::vector<RunSpec>& runs, bool fresh, DirLock& lock) {
   sweep_dir_check(dir, s, runs, fresh);
   make_dir(dir);
   if (!lock.held()) lock = lock_dir(dir);
-  sweep_dir_check(dir, s, runs, fresh);  // again: another process may have written before the lock
+  auto scenes = sweep_dir_check(dir, s, runs, fresh);  // again: another process may have written before the lock
   std::error_code ec;
   if (fresh) {
     for (const char* f : kLayoutFiles) fs::remove(fs::path(dir) / f, ec);
@@ -347,6 +349,7 @@ void sweep_dir_open(const std::string& dir, const SweepFile& s, const std::vecto
   // leaving OutputDir's hidden ".ID.partial-PID" / ".ID.old-PID" siblings: removed so a rerun
   // starts clean.
   output_dir_remove_stale(dir + "/runs");
+  return scenes;
 }
 
 DirLock sweep_dir_open_merge(const std::string& dir, const nlohmann::json& info) {

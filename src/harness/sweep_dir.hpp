@@ -12,6 +12,7 @@
 // whose run records carry keys that are not this sweep's runs (e.g. sweep.json was deleted), and
 // any other non-empty directory. While a sweep or merge writes into it, it holds an exclusive
 // flock on the directory: a second one into the same directory is refused at once.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,7 +43,9 @@ class DirLock {
 // What dir holds, checked without side effects: InputError unless it is missing, empty, a
 // directory of this sweep (sweep.json with this hash, or without sweep.json: nothing but the
 // layout above and run records that are all this sweep's runs), or with fresh any sweep directory.
-void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vector<RunSpec>& runs, bool fresh);
+// Returns the scenes of the runs it keeps, each with the digest of the model they compiled to.
+std::map<std::string, std::string> sweep_dir_check(const std::string& dir, const SweepFile& s,
+                                                   const std::vector<RunSpec>& runs, bool fresh);
 
 // Locks dir if it exists (else an empty lock): InputError if another sweep or merge holds it.
 [[nodiscard]] DirLock sweep_dir_lock(const std::string& dir);
@@ -53,9 +56,9 @@ void sweep_dir_check(const std::string& dir, const SweepFile& s, const std::vect
 
 // sweep_dir_check, then creates dir, locks it unless `lock` is held already (InputError if another
 // sweep or merge holds it), checks again under the lock, with fresh removes this layout's files
-// (and only those), makes runs/ and logs/, writes sweep.json.
-void sweep_dir_open(const std::string& dir, const SweepFile& s, const std::vector<RunSpec>& runs, bool fresh,
-                    DirLock& lock);
+// (and only those), makes runs/ and logs/, writes sweep.json. Returns sweep_dir_check's scenes.
+std::map<std::string, std::string> sweep_dir_open(const std::string& dir, const SweepFile& s,
+                                                  const std::vector<RunSpec>& runs, bool fresh, DirLock& lock);
 
 // For merge: InputError unless dir is missing, empty or a sweep directory with info's hash;
 // then created, locked, given runs/, logs/ and sweep.json (info).

@@ -183,17 +183,6 @@ struct SweepPool {
   std::map<std::string, std::string> scenes;  // scene -> the digest of the model its runs compiled
 };
 
-// Each finished run's scene (run_scene), as the runs of this session are held to it.
-std::map<std::string, std::string> finished_scenes(const std::vector<RunSpec>& runs, const std::string& out) {
-  std::map<std::string, std::string> scenes;
-  for (const auto& r : runs)
-    if (run_finished(out, r)) {
-      const auto [scene, digest] = run_scene(run_dir(out, r));
-      if (!scene.empty()) scenes.emplace(scene, digest);
-    }
-  return scenes;
-}
-
 // Whether the sweep's config file still has the keys and values the sweep's hash covers: the
 // children read the file, so an edit while the sweep runs would give runs of another sweep under
 // this one's hash. Sets w.changed_error (and halts) when it does not.
@@ -396,10 +385,10 @@ SweepOutcome sweep_run(const SweepFile& s, const SweepOptions& o) {
   sweep_dir_check(o.out, s, runs, o.fresh);
   if (o.check) sweep_check(s, o);
   const bool created = !fs::exists(fs::symlink_status(o.out));
-  sweep_dir_open(o.out, s, runs, o.fresh, dir_lock);
+  auto scenes = sweep_dir_open(o.out, s, runs, o.fresh, dir_lock);  // the resumed runs' scenes
 
   SweepPool w(s, o, pending_runs(runs, o, out));
-  w.scenes = finished_scenes(runs, o.out);
+  w.scenes = std::move(scenes);
   const SignalScope signals;
   pool_run(w, worker_count(s, o, w.pending.size()));
 

@@ -741,12 +741,9 @@ void OutputDir::commit() {
     // running in another thread waits for them (kCommitting).
     const SignalsBlocked blocked;
     Slot* s = slot_ >= 0 ? &g_slots[slot_] : nullptr;
-    if (status_of(p, false, what).type() != fs::file_type::not_found) {
-      // Made by another sabench while this one ran (two first compare --update, two runs into one
-      // new --out): the other's, and not replaced by this one's.
-      if (!existed_) throw RuntimeError(appeared);
-      old = hidden_sibling(p, ".old-");
-    }
+    // Where dir was not there at the start, one made meanwhile by another sabench (two first
+    // compare --update, two runs into one new --out) is the other's: rename_new refuses it below.
+    if (existed_ && status_of(p, false, what).type() != fs::file_type::not_found) old = hidden_sibling(p, ".old-");
     if (s && old.string().size() < kPath) std::memcpy(s->old, old.c_str(), old.string().size() + 1);
     if (s) s->state.store(kCommitting);
     ec.clear();
@@ -755,7 +752,7 @@ void OutputDir::commit() {
       if (s) s->state.store(kWriting);
       throw RuntimeError(what + ": cannot replace the old results: " + ec.message() + "; it is as it was");
     }
-    if (old.empty()) {  // refused if one was made since the look above
+    if (old.empty()) {
       if (const int err = rename_new(tmp_, p); err == EEXIST) {
         if (s) s->state.store(kWriting);
         throw RuntimeError(appeared);
