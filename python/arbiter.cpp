@@ -127,6 +127,15 @@ void register_arbiter(const std::string& name, const pyb::function& fn, const st
     throw InputError("register_arbiter: '" + name + "' is a built-in arbiter (" + join(built_in) +
                      "): choose another name");
   }
+  // A mode is matched as written: "MODULATION" beside "modulation" would be two modes one letter case apart.
+  for (const std::string& n : Registry<ArbiterDef>::names())
+    if (ascii_lower(n) == ascii_lower(name)) {
+      const bool python =
+          std::any_of(slots().begin(), slots().end(), [&](const PythonArbiterDef& d) { return d.name == n; });
+      throw InputError("register_arbiter: '" + name + "' is the " + (python ? "Python" : "built-in") + " arbiter '" +
+                       n + "' in another case: choose another name" +
+                       (python ? " (or register '" + n + "' again to replace its function)" : ""));
+    }
   if (slots().size() >= kSlots)
     throw InputError("register_arbiter: at most " + std::to_string(kSlots) + " Python arbiters in one process, and " +
                      std::to_string(kSlots) +

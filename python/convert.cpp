@@ -4,6 +4,7 @@
 #include "bind.hpp"
 #include "episode/experiment.hpp"
 #include "util/error.hpp"
+#include "util/keys.hpp"
 #include "util/registry.hpp"
 
 namespace sa::py {
@@ -57,7 +58,9 @@ Config config_from_dict(const pyb::dict& d) {
 
 Schema schema_make(const std::string& name) {
   const ExperimentDef* def = experiment_find(name);
-  if (!def) throw InputError("experiment '" + name + "': expected one of " + Registry<ExperimentDef>::list());
+  if (!def)
+    throw InputError("experiment '" + name + "'" + did_you_mean(name, Registry<ExperimentDef>::names()) +
+                     ": expected one of " + Registry<ExperimentDef>::list());
   Schema s = def->schema();
   for (const ExperimentDef& other : experiment_defs())
     if (std::string(other.name) != name) s.add_foreign(other.schema(), other.name);

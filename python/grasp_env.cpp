@@ -110,7 +110,7 @@ class GraspSeat final : public Seat {
     std::unique_ptr<Arbiter> arb;
     if (seat_ == "operator") src = std::make_unique<Pilot>(*this);
     else {
-      src = command_source_make(g_->p.source, g_->p.op, g_->scene, g_->order, g_->p.common.dt, seed, g_->op);
+      src = command_source_make(g_->p.source, g_->p.op, g_->scene, g_->order, g_->p.common.dt, seed, g_->op, g_->log);
       arb = copilot(modulation_params(*s_));
     }
     trial_ = std::make_unique<GraspTrial>(*g_, *s_, std::move(src), std::move(arb));

@@ -54,7 +54,7 @@ void Rendezvous::abort() {
 
 Seat::Seat(std::string seat, const std::vector<std::string>& seats) : seat_(std::move(seat)) {
   if (std::find(seats.begin(), seats.end(), seat_) == seats.end())
-    throw InputError("seat '" + seat_ + "': expected " + join(seats, " or "));
+    throw InputError("seat '" + seat_ + "'" + did_you_mean(seat_, seats) + ": expected " + join(seats, " or "));
 }
 
 void Seat::spaces(std::vector<double> obs_lo, std::vector<double> obs_hi, std::vector<double> act_lo,

@@ -36,7 +36,7 @@ expect 2 "$tmp/bool.toml:2: key 'render.enabled'" "expected true or false, got s
 expect 2 "$tmp/string.toml:1: key 'scene'" "expected a string, got integer 3" -- "$sabench" spray --config "$tmp/string.toml" --out "$out"
 expect 2 "$tmp/array.toml:2: key 'task.omega'" "expected an array of 3 numbers, each a non-negative number, got integer 1" -- "${spray[@]}" --config "$tmp/array.toml" --out "$out"
 expect 2 "$tmp/binary.toml:1: the file is UTF-16 or binary" -- "${spray[@]}" --config "$tmp/binary.toml" --out "$out"
-expect 2 "--config: File does not exist: $tmp/none.toml" -- "${spray[@]}" --config "$tmp/none.toml" --out "$out"
+expect 2 "--config: '$tmp/none.toml': no such file: expected a regular file" -- "${spray[@]}" --config "$tmp/none.toml" --out "$out"
 
 echo "--- --set strings and flags"
 expect 2 "--set 'run.dt': expected key=value" -- "${spray[@]}" --set run.dt --out "$out"
@@ -139,7 +139,7 @@ expect 2 "command log $tmp/huge.csv:2: vy '1e999': out of range: expected a fini
 printf 't,vx,vy,vz,grip\n0,4.9406564584124654e-324,0,0,0\n0.02,0,0,0,0\n' >"$tmp/subnormal.csv"
 "${grasp[@]}" --log "$tmp/subnormal.csv" --out "$tmp/subnormal" >/dev/null 2>&1 || fail "a log with a subnormal velocity was refused"
 cases=$((cases + 1))
-expect 2 "--log: File does not exist: $tmp/none.csv" -- "${grasp[@]}" --log "$tmp/none.csv" --out "$out"
+expect 2 "--log: '$tmp/none.csv': no such file: expected a regular file" -- "${grasp[@]}" --log "$tmp/none.csv" --out "$out"
 
 echo "--- output directories"
 : >"$tmp/a_file"

@@ -1375,4 +1375,57 @@ PY
     pyrun_c "import sabench; sabench.register_arbiter('p20', lambda x: x.g_H); sabench.register_arbiter('direct', lambda x: x.g_H)"
 fi
 
+# ---- Section 21 (eleventh round, main's cases) ----
+# A command log is read no further than the trial replays: 2*10^5 rows to 10^4 s for a 1 s trial
+# were all read (10^7 rows took 44 s and 0.9 GB for a 2 s trial), on every trial. Now the rows a
+# replay applies (the last of those that first apply at one cycle) up to the first past
+# run.time_limit; what follows is not read, here a line that is no row.
+awk 'BEGIN { print "t,vx,vy,vz,grip"; for (i = 0; i < 200000; ++i) printf "%.6f,0.02,0,0,0\n", i * 0.05; print "not,a,row" }' >"$tmp/long21.csv"
+holds 0 "$w" "" -- "$sabench" grasp --log "$tmp/long21.csv" --set run.time_limit=1 --trials 2 --quiet --out "$tmp/long21"
+cases=$((cases + 1))
+if [ "$(grep -vc '^#' "$tmp/long21/commands_2.csv")" -gt 53 ]; then
+  fail "a replay of 1 s kept $(grep -vc '^#' "$tmp/long21/commands_2.csv") command rows"
+else echo "ok: [0] a long command log replays a 1 s trial from the rows it applies"; fi
+awk 'BEGIN { print "t,vx,vy,vz,grip"; for (i = 0; i < 5000; ++i) printf "%.7f,0.02,0,0,0\n", i * 0.0002; print "0.5,x,0,0,0" }' >"$tmp/dense21.csv"
+holds 2 "$w" "" "command log $tmp/dense21.csv:5002: vx 'x': expected a number" -- \
+  "$sabench" grasp --log "$tmp/dense21.csv" --set run.time_limit=1 --out "$tmp/dense21"
+# Messages: a time going backwards was said as "previous row 0.040000 s"; a missing --log or
+# --config in CLI11's words ("--log: File does not exist: ...").
+printf 't,vx,vy,vz,grip\n0.04,0,0,0,0\n0.02,0,0,0,0\n' >"$tmp/back21.csv"
+holds 2 "$w" "" "back21.csv:3: t 0.02 goes backwards (previous row t 0.04): expected non-decreasing times" -- \
+  "$sabench" grasp --log "$tmp/back21.csv" --out "$tmp/back21"
+holds 2 "$w" "" "--log: '$tmp/none21.csv': no such file: expected a regular file" -- \
+  "$sabench" grasp --log "$tmp/none21.csv" --out "$tmp/none21"
+# A sweep's values as written: 0.3 was shown as 0.29999999999999999 (toml++'s 17 digits) in an
+# error and in runs.csv.
+printf 'experiment = "spray"\n[base]\n"render.enabled" = false\n"operator.points" = 20\n"operator.rows" = 1\n"run.approach_cycles" = 5\n[grid]\n"task.psi" = [0.3]\n"operator.rowz" = [2]\n' >"$tmp/val21.toml"
+holds 2 "$w" "" "run 0000 (operator.rowz=2, task.psi=0.3) refused its configuration" -- \
+  "$sabench" sweep "$tmp/val21.toml" --out "$tmp/val21"
+sed -i '/rowz/d' "$tmp/val21.toml"
+holds 0 "$w" "" -- "$sabench" sweep "$tmp/val21.toml" --quiet --out "$tmp/val21"
+cases=$((cases + 1))
+if [ "$(cut -d, -f3 "$tmp/val21/runs.csv" | sed -n 2p)" != "0.3" ]; then
+  fail "runs.csv shows task.psi as $(cut -d, -f3 "$tmp/val21/runs.csv" | sed -n 2p)"
+else echo "ok: [0] runs.csv shows task.psi = 0.3 as 0.3"; fi
+# --jobs had no bound tied to the machine (4096 children possible): more than 4 a CPU is refused
+# before anything runs, here on one CPU.
+if command -v taskset >/dev/null; then
+  printf 'experiment = "spray"\nseeds = [1, 2, 3, 4, 5]\n[base]\n"render.enabled" = false\n"operator.points" = 20\n"operator.rows" = 1\n' >"$tmp/jobs21.toml"
+  holds 2 "$w" "" "--jobs 5: 5 runs at a time on 1 CPU(s) this process may use: expected at most 4 per CPU" -- \
+    taskset -c 0 "$sabench" sweep "$tmp/jobs21.toml" --jobs 5 --out "$tmp/jobs21"
+  [ ! -e "$tmp/jobs21" ] || fail "the refused sweep made $tmp/jobs21"
+fi
+# Python: the config given as the seat, an experiment or seat in another case (no suggestion), an
+# arbiter named as a built-in in another case (accepted: two modes one letter case apart).
+if [ -d "$pymod/sabench" ]; then
+  holds 1 "$w" "" "InputError: seat {'operator.points': 20}: expected its name (a str); a dict is a config: give it as config=..." -- \
+    py "SprayEnv({'operator.points': 20})"
+  holds 1 "$w" "" "InputError: experiment 'SPRAY' (did you mean spray?)" -- py "run('SPRAY')"
+  holds 1 "$w" "" "InputError: seat 'Operator' (did you mean operator?): expected operator or arbiter" -- py "GraspEnv('Operator')"
+  holds 1 "$w" "" "InputError: register_arbiter: 'MODULATION' is the built-in arbiter 'modulation' in another case" -- \
+    py "register_arbiter('MODULATION', lambda x: x.g_H)"
+  holds 1 "$w" "" "InputError: register_arbiter: 'P21' is the Python arbiter 'p21' in another case" -- \
+    pyrun_c "import sabench; sabench.register_arbiter('p21', lambda x: x.g_H); sabench.register_arbiter('P21', lambda x: x.g_H)"
+fi
+
 finish test_battery

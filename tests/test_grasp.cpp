@@ -353,7 +353,8 @@ TEST(CommandLog, RejectsBadInputNamingFileAndLine) {
   expect_log_error("nan.csv", "t,vx,vy,vz,grip\n0,nan,0,0,0\n", ":2: vx 'nan': expected a finite number");
   expect_log_error("inf.csv", "t,vx,vy,vz,grip\n0,0,0,inf,0\n", "vz 'inf': expected a finite number");
   expect_log_error("grip.csv", "t,vx,vy,vz,grip\n0,0,0,0,2\n", "grip '2': expected 0 (open) or 1");
-  expect_log_error("back.csv", "t,vx,vy,vz,grip\n0.04,0,0,0,0\n0.02,0,0,0,0\n", ":3: t 0.02 goes backwards");
+  expect_log_error("back.csv", "t,vx,vy,vz,grip\n0.04,0,0,0,0\n0.02,0,0,0,0\n",
+                   ":3: t 0.02 goes backwards (previous row t 0.04)");
 }
 
 TEST(CommandLog, RoundTripsAndHoldsSamples) {
@@ -377,6 +378,37 @@ TEST(CommandLog, RoundTripsAndHoldsSamples) {
   EXPECT_TRUE(c.grip);
   v.t = 0.06;
   EXPECT_FALSE(replay.next(v, c));  // one cycle after the last row
+}
+
+// A log read for a replay keeps what the replay applies: rows at 3.7 samples a cycle, some on a
+// cycle's start, give the commands of the whole file at every cycle, from at most one row a cycle,
+// and reading stops after the first row past the time limit (the rows after it are not read:
+// here they are no CSV).
+TEST(CommandLog, ReadForAReplayKeepsWhatItApplies) {
+  const double dt = 0.02;
+  std::vector<LogRow> rows;
+  for (int i = 0; i < 400; ++i) rows.push_back({i * dt / 3.7, Vec3(i, -i, 0.5 * i), i % 7 < 3, 0.0});
+  rows.push_back({rows.back().t, Vec3(1, 2, 3), true, 0.0});  // two rows at one time: the later one holds
+  for (int k = 0; k < 40; ++k) rows.push_back({(120 + k) * dt, Vec3(k, 0, 0), false, 0.0});  // on cycle starts
+  const std::string p = write_tmp("dense.csv", command_log_format(rows) + "not,a,row\n");
+  for (const double limit : {1.0, 3.1}) {
+    const CommandLog kept = command_log_read(p, dt, limit);
+    EXPECT_LE(kept.rows.size(), static_cast<std::size_t>(limit / dt) + 2) << limit;
+    ASSERT_FALSE(kept.rows.empty());
+    EXPECT_GT(kept.rows.back().t, limit);
+    EXPECT_LE(kept.rows.back().t, limit + dt + 1e-9);
+    LogReplay whole(rows, dt), replay(kept.rows, dt);
+    OperatorView v;
+    GripCommand a, b;
+    for (int k = 0; k * dt < limit + 1e-9; ++k) {
+      v.t = k * dt;
+      ASSERT_TRUE(whole.next(v, a));
+      ASSERT_TRUE(replay.next(v, b)) << "cycle " << k;  // the log goes on past the limit
+      EXPECT_EQ(b.v, a.v) << "cycle " << k;
+      EXPECT_EQ(b.grip, a.grip) << "cycle " << k;
+    }
+  }
+  std::filesystem::remove(p);
 }
 
 // A log that turned the gripper has the sixth column wz (rad/s), read back exactly; a row of the

@@ -45,8 +45,10 @@ def config_dict(config):
 def name_str(value, what, names=None):
     """value as a name: InputError for anything but a str (pybind11 would dump its signatures)."""
     if not isinstance(value, str):
+        # SprayEnv({...}): the config given where the seat goes.
+        hint = f"; a {type(value).__name__} is a config: give it as config=..." if isinstance(value, dict) else ""
         raise _sabench.InputError(f"{what} {value!r:.80}: expected its name"
-                                  + (f", one of {', '.join(names)}" if names else " (a str)"))
+                                  + (f", one of {', '.join(names)}" if names else " (a str)") + hint)
     return value
 
 

@@ -78,7 +78,7 @@ void add_experiment_command(CLI::App& app, const ExperimentDef& def) {
   for (const ExperimentFlag& f : def.flags) {
     CLI::Option* opt = cmd->add_option(f.flag, args->flags[f.flag], std::string(f.help) + " (config key " + f.key + ")")
                            ->check(path_arg(false));
-    if (f.existing_file) opt->check(CLI::ExistingFile)->check(regular_file_arg());
+    if (f.existing_file) opt->check(regular_file_arg());
     // One command source: a log and a joystick at once is a usage error, not "the joystick wins".
     if (f.excludes && added.count(f.excludes)) opt->excludes(added.at(f.excludes));
     added[f.flag] = opt;

@@ -122,7 +122,8 @@ void add_reproduce_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("reproduce", "Run every sweep of bench/ and make the figures and REPORT.md");
   cmd->add_flag("--quick", args->quick,
                 "Small versions of the sweeps (about 2 minutes on 2 cores); default --out out/quick");
-  cmd->add_option("--jobs,-j", args->jobs, "Runs at a time (default: each sweep file's jobs, else the number of cores)")
+  cmd->add_option("--jobs,-j", args->jobs,
+                  "Runs at a time (default: each sweep file's jobs, else the CPUs it may use; at most 4 per CPU)")
       ->transform(int_arg(1, 4096));
   cmd->add_option("--out", args->out,
                   "Results root (default out/reproduce, out/quick with --quick); never the committed reference")

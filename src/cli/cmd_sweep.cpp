@@ -83,7 +83,8 @@ void add_sweep_command(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("sweep", "Run a sweep file (bench/NAME.toml): parameters x seeds, in parallel, resumable");
   cmd->add_option("file", args->file, "Sweep file, e.g. bench/fig6.toml")->required()->check(path_arg(false));
-  cmd->add_option("--jobs,-j", args->jobs, "Runs at a time (default: the sweep file's jobs, else the number of cores)")
+  cmd->add_option("--jobs,-j", args->jobs,
+                  "Runs at a time (default: the sweep file's jobs, else the CPUs it may use; at most 4 per CPU)")
       ->transform(int_arg(1, 4096));
   cmd->add_option("--max-jobs", args->max_jobs,
                   "At most this many runs at a time, whatever --jobs or the sweep file say (e.g. a batch job's CPUs)")

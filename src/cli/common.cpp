@@ -71,10 +71,7 @@ std::shared_ptr<CLI::Formatter> help_formatter() {
 }
 
 void add_run_options(CLI::App* cmd, RunOptions& o, const std::string& out_help, bool with_seed, bool out_optional) {
-  cmd->add_option("--config", o.config, "TOML config file")
-      ->check(path_arg(false))
-      ->check(CLI::ExistingFile)
-      ->check(regular_file_arg());
+  cmd->add_option("--config", o.config, "TOML config file")->check(path_arg(false))->check(regular_file_arg());
   cmd->add_option(
          "--set", o.sets,
          "Override a config key: --set dotted.key=value (repeatable; sabench config lists every key with its default)")
@@ -157,7 +154,9 @@ CLI::Validator regular_file_arg() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
         const std::string kind = path_kind(s, /*follow=*/true);  // what a symbolic link points to
-        return kind == "a regular file" ? "" : "'" + s + "' is " + kind + ": expected a regular file";
+        if (kind == "a regular file") return "";
+        return "'" + text_cut(s, 400) + "'" + (kind == "nothing" ? ": no such file" : " is " + kind) +
+               ": expected a regular file";
       },
       "FILE");
 }

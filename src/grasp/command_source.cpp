@@ -84,7 +84,7 @@ std::string trim(const std::string& s) {
 
 }  // namespace
 
-CommandLog command_log_read(const std::string& path) {
+CommandLog command_log_read(const std::string& path, double dt, double time_limit) {
   // The key operator.log, not only --log: a FIFO or a device would block the read forever.
   if (const std::string kind = path_kind(path, /*follow=*/true); kind != "a regular file" && kind != "nothing")
     throw InputError("command log '" + text_cut(path, 400) + "' is " + kind +
@@ -97,6 +97,7 @@ CommandLog command_log_read(const std::string& path) {
   int no = 0;
   bool header = false;
   std::size_t cols = 5;
+  std::string prev_t;  // the previous row's time as written
   const auto fail = [&](const std::string& what) {
     throw InputError("command log " + text_cut(path, 400) + ":" + std::to_string(no) + ": " + what);
   };
@@ -162,11 +163,16 @@ CommandLog command_log_read(const std::string& path) {
     }
     if (f[4] != "0" && f[4] != "1") fail("grip '" + text_cut(f[4]) + "': expected 0 (open) or 1 (closed)");
     LogRow r{val[0], Vec3(val[1], val[2], val[3]), f[4] == "1", val[5]};
-    if (r.t < 0) fail("t " + f[0] + ": expected a time >= 0 s");
+    if (r.t < 0) fail("t " + text_cut(f[0]) + ": expected a time >= 0 s");
     if (!rows.empty() && r.t < rows.back().t)
-      fail("t " + f[0] + " goes backwards (previous row " + std::to_string(rows.back().t) +
-           " s): expected non-decreasing times");
-    rows.push_back(r);
+      fail("t " + text_cut(f[0]) + " goes backwards (previous row t " + text_cut(prev_t) +
+           "): expected non-decreasing times");
+    prev_t = f[0];
+    // The first cycle whose start the row has reached (LogReplay::next): the last such row is what that cycle applies.
+    const auto first_cycle = [dt](double t) { return std::ceil((t - kLogEps) / dt); };
+    if (dt > 0 && !rows.empty() && first_cycle(rows.back().t) == first_cycle(r.t)) rows.back() = r;
+    else rows.push_back(r);
+    if (r.t > time_limit) break;
   }
   if (!header)
     throw InputError("command log " + text_cut(path, 400) + ":" + std::to_string(no) +
@@ -202,7 +208,7 @@ std::string command_log_format(const std::vector<LogRow>& rows, const CommandLog
 LogReplay::LogReplay(std::vector<LogRow> rows, double dt) : rows_(std::move(rows)), dt_(dt) {}
 
 bool LogReplay::next(const OperatorView& view, GripCommand& c) {
-  const double eps = 1e-9;
+  const double eps = kLogEps;
   if (rows_.empty() || view.t > rows_.back().t + dt_ - eps) return false;
   while (i_ + 1 < rows_.size() && rows_[i_ + 1].t <= view.t + eps) ++i_;
   if (rows_[i_].t > view.t + eps) {  // before the first row

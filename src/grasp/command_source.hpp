@@ -18,6 +18,7 @@
 // (replay_config, replay_config_differences in grasp/grasp_operator.hpp). At cycle time t the last row with time <= t
 // applies (sample and hold); before the first row nothing moves; the log ends one cycle after its last row.
 #include <array>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -106,7 +107,14 @@ struct CommandLog {  // NOLINT(bugprone-exception-escape): its members' moves (j
 // unreadable or empty file, a wrong header, a malformed row, a non-finite number, a grip other than
 // 0/1, time going backwards, a "# sabench given:" / "# sabench config:" line that is no JSON object,
 // or a "# sabench scene digest:" that is not 16 hex digits.
-CommandLog command_log_read(const std::string& path);
+//
+// For a replay with cycle dt (> 0) and a trial of time_limit s, only what a replay can apply is
+// kept, so a log's length does not set the work: of rows that first apply at one cycle the last
+// (the others are never applied), and reading stops after the first row past time_limit (it only
+// says the log goes on; the episode ends at time_limit). A replay of what is kept is the replay of
+// the whole file. time_limit < 0 reads the lines above the first row and that row only.
+CommandLog command_log_read(const std::string& path, double dt = 0,
+                            double time_limit = std::numeric_limits<double>::infinity());
 std::vector<LogRow> command_log_load(const std::string& path);  // the rows of command_log_read
 // Writes rows in the same format (17 significant digits, so a replay is exact), with the lines of
 // what it was recorded under where `log` has them (log.rows is not used).
@@ -114,6 +122,9 @@ std::string command_log_format(const std::vector<LogRow>& rows, const CommandLog
 inline constexpr const char* kLogGiven = "# sabench given: ";
 inline constexpr const char* kLogConfig = "# sabench config: ";
 inline constexpr const char* kLogScene = "# sabench scene digest: ";
+
+// s: a row at time t applies at the cycles starting at or after t - kLogEps (rounding of t).
+inline constexpr double kLogEps = 1e-9;
 
 class LogReplay final : public CommandSource {
  public:

@@ -103,9 +103,8 @@ std::unique_ptr<GraspSetup> grasp_setup(Settings& s, bool probe) {
   g->p.task.policy.v_max = g->p.op.v_max;
   g->p.task.policy.grasp_offset = g->p.op.grasp_offset;
   g->p.task.policy.approach_height = g->p.op.approach_height;
-  if (g->p.source.source == "replay")  // once, with every key resolved: what differs from the recording
-    for (const std::string& d : replay_config_differences(s, g->p.source.log, g->m.get()))
-      std::fprintf(stderr, "sabench grasp: warning: replay of %s: %s\n", g->p.source.log.c_str(), d.c_str());
+  // Once, with every key resolved: what differs from the recording.
+  g->log = replay_rows(s, g->p.source, g->p.common.dt, g->p.time_limit, g->m.get());
   const ClearanceModel geometry(g->scene, g->arm, g->p.env.clearance);
   g->cover_protrusion = geometry.protrusion();
   if (g->p.source.source == "simulated") {
@@ -279,7 +278,7 @@ void contact_summary(const Recorder& rec, nlohmann::json& out) {
 }
 
 GraspTrial::GraspTrial(const GraspSetup& g, const Settings& s, std::uint64_t seed)
-    : GraspTrial(g, s, command_source_make(g.p.source, g.p.op, g.scene, g.order, g.p.common.dt, seed, g.op)) {}
+    : GraspTrial(g, s, command_source_make(g.p.source, g.p.op, g.scene, g.order, g.p.common.dt, seed, g.op, g.log)) {}
 
 GraspTrial::GraspTrial(const GraspSetup& g, const Settings& s, std::unique_ptr<CommandSource> src,
                        std::unique_ptr<Arbiter> arb)

@@ -52,6 +52,7 @@ struct GraspSetup {
   OperatorSetting op;      // what the simulated operator is given besides its parameters
   AssistanceProbe probe;
   double cover_protrusion = 0;  // m, how far the arm's sphere cover reaches past its geoms at most
+  std::vector<LogRow> log;      // a replay's rows (replay_rows): every trial replays these
 };
 std::unique_ptr<GraspSetup> grasp_setup(Settings& s, bool probe = true);
 

@@ -44,16 +44,9 @@ void grasp_source_keys(KeyVisitor& v, GraspSourceParams& p) {
 
 std::unique_ptr<CommandSource> command_source_make(const GraspSourceParams& p, const OperatorParams& op,
                                                    const GraspScene& scene, const std::vector<int>& order, double dt,
-                                                   std::uint64_t seed, const OperatorSetting& setting) {
-  // A log given to another source was ignored in silence: the run was the simulated operator's.
-  if (!p.log.empty() && p.source != "replay")
-    throw InputError("key 'operator.log' = \"" + text_cut(p.log) + "\" is replayed only with operator.source = " +
-                     "\"replay\", and operator.source is \"" + p.source + "\": set it (--log FILE sets both)");
-  if (p.source == "replay") {
-    if (p.log.empty())
-      throw InputError("key 'operator.source' = \"replay\" needs operator.log = \"FILE.csv\" (a command log)");
-    return std::make_unique<LogReplay>(command_log_load(p.log), dt);
-  }
+                                                   std::uint64_t seed, const OperatorSetting& setting,
+                                                   const std::vector<LogRow>& log) {
+  if (p.source == "replay") return std::make_unique<LogReplay>(log, dt);
   if (p.source == "joystick") {
     JoystickOptions j = p.joystick;
     j.pad.v_max = op.v_max;
@@ -96,8 +89,8 @@ void flat(const nlohmann::json& j, const std::string& prefix, std::map<std::stri
 Config replay_config(const Config& given) {
   if (given_text(given, "operator.source", "grasp.source") != "replay") return given;
   const std::string path = given_text(given, "operator.log", "grasp.log");
-  if (path.empty()) return given;  // command_source_make says what is missing
-  const CommandLog log = command_log_read(path);
+  if (path.empty()) return given;                        // replay_rows says what is missing
+  const CommandLog log = command_log_read(path, 0, -1);  // the lines above the rows: what it was given
   if (!log.given.is_object()) return given;
   Config c = given;
   const std::string origin = "command log " + path + " (recorded)";
@@ -118,9 +111,22 @@ CommandLog command_log_header(const Settings& s, int trial, std::uint64_t seed, 
   return h;
 }
 
-std::vector<std::string> replay_config_differences(const Settings& s, const std::string& path, const mjModel* scene) {
-  if (path.empty()) return {};  // command_source_make says what is missing
-  const CommandLog log = command_log_read(path);
+std::vector<LogRow> replay_rows(const Settings& s, const GraspSourceParams& p, double dt, double time_limit,
+                                const mjModel* scene) {
+  // A log given to another source was ignored in silence: the run was the simulated operator's.
+  if (!p.log.empty() && p.source != "replay")
+    throw InputError("key 'operator.log' = \"" + text_cut(p.log) + "\" is replayed only with operator.source = " +
+                     "\"replay\", and operator.source is \"" + p.source + "\": set it (--log FILE sets both)");
+  if (p.source != "replay") return {};
+  if (p.log.empty())
+    throw InputError("key 'operator.source' = \"replay\" needs operator.log = \"FILE.csv\" (a command log)");
+  CommandLog log = command_log_read(p.log, dt, time_limit);
+  for (const std::string& d : replay_config_differences(s, log, scene))
+    std::fprintf(stderr, "sabench grasp: warning: replay of %s: %s\n", text_cut(p.log, 400).c_str(), d.c_str());
+  return std::move(log.rows);
+}
+
+std::vector<std::string> replay_config_differences(const Settings& s, const CommandLog& log, const mjModel* scene) {
   if (!log.config.is_object())
     return {
         "the log records no config (written by hand or by an earlier sabench): it replays under this run's, "

@@ -27,11 +27,18 @@ struct GraspSourceParams {
 };
 void grasp_source_keys(KeyVisitor& v, GraspSourceParams& p);
 
-// The source of p (the simulated operator of `order`, seeded with `seed`). InputError for a missing
-// log or joystick.
+// The source of p: the simulated operator of `order` seeded with `seed`, the replay of `log` (the
+// rows command_log_read kept), or the joystick (InputError if it cannot be opened).
 std::unique_ptr<CommandSource> command_source_make(const GraspSourceParams& p, const OperatorParams& op,
                                                    const GraspScene& scene, const std::vector<int>& order, double dt,
-                                                   std::uint64_t seed, const OperatorSetting& setting);
+                                                   std::uint64_t seed, const OperatorSetting& setting,
+                                                   const std::vector<LogRow>& log);
+// The rows a replay of p's log applies in trials of time_limit s at cycle dt (command_log_read),
+// with a warning on stderr for each way the run differs from the recording; none for a source
+// other than "replay". InputError for operator.log given to another source, a replay without a
+// log, or an unreadable log. Read once per setup: every trial replays the same rows.
+std::vector<LogRow> replay_rows(const Settings& s, const GraspSourceParams& p, double dt, double time_limit,
+                                const mjModel* scene);
 
 // --- A replay and the config its log was recorded under (grasp/command_source.hpp) ---
 // The config of a replay (operator.source = "replay", operator.log = FILE): the keys its log was
@@ -47,7 +54,7 @@ CommandLog command_log_header(const Settings& s, int trial, std::uint64_t seed, 
 // log records no config ..."} for a log without one; and a sentence if `scene` compiles to another
 // model than the one the log was recorded in (its scene_digest), or the log records no digest.
 // Empty: the replay runs under the config and in the scene it was recorded with.
-std::vector<std::string> replay_config_differences(const Settings& s, const std::string& path, const mjModel* scene);
+std::vector<std::string> replay_config_differences(const Settings& s, const CommandLog& log, const mjModel* scene);
 
 // What a trial's cycles say of the operator, into out (flat keys):
 //  - phase_time_<phase>_s: the time in each phase (approach, descend, close, lift, carry,

@@ -1,7 +1,9 @@
 #include "harness/machine_context.hpp"
 
+#include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <fstream>
@@ -22,6 +24,13 @@ std::string cpu_model() {
 }
 
 }  // namespace
+
+int cpus_usable() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
 
 nlohmann::json machine_context() {
   nlohmann::json j;

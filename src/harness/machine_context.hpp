@@ -8,5 +8,7 @@
 namespace sa {
 
 nlohmann::json machine_context();
+// The CPUs this process may run on (its affinity: taskset, a batch job's cpuset), at least 1.
+int cpus_usable();
 
 }  // namespace sa

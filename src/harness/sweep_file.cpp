@@ -3,6 +3,8 @@
 #include "harness/experiments.hpp"
 
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <filesystem>
 #include <functional>
 #include <cmath>
@@ -164,7 +166,24 @@ void check_top_keys(const Parser& p, const toml::table& t, const std::string& pr
 
 }  // namespace
 
+std::string value_shortest(const std::string& t) {
+  // toml++ writes a float with 17 digits, 0.3 as 0.29999999999999999: the shortest text reads back the same.
+  if (t.find_first_of(".eE") == std::string::npos || t.find_first_of("\"'[") != std::string::npos) return t;
+  try {
+    if (const auto v = toml::parse("v = " + t)["v"].value_exact<double>()) {
+      std::array<char, 32> buf{};
+      const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), *v);
+      std::string s(buf.data(), r.ptr);
+      if (std::isfinite(*v) && s.find_first_of(".e") == std::string::npos) s += ".0";  // still a float
+      return s;
+    }
+  } catch (const toml::parse_error&) {
+  }
+  return t;
+}
+
 std::string value_display(const std::string& t) {
+  if (std::string s = value_shortest(t); s != t) return s;
   if (t.size() < 2 || (t.front() != '"' && t.front() != '\'') || t.back() != t.front()) return t;
   // A string as its value, its escapes read: runs.csv showed the scene a,b"c as a,b\"c.
   try {

@@ -70,7 +70,11 @@ SweepFile sweep_file_load(const std::string& path, bool quick = false);
 // file themselves, so sweep_run checks it again around every run. Throws InputError (Config::load).
 std::string sweep_config_digest(const std::string& config);
 
-// A TOML value as the text shown in tables: a string as its value (no quotes, escapes read).
+// A TOML value as the text shown in tables: a string as its value (no quotes, escapes read), a
+// float as value_shortest.
 std::string value_display(const std::string& toml_text);
+// TOML text with a float as the shortest text that reads back to it (0.3, not 0.29999999999999999),
+// anything else as it is: for messages.
+std::string value_shortest(const std::string& toml_text);
 
 }  // namespace sa

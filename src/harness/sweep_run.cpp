@@ -57,11 +57,37 @@ std::string child_error(const std::string& output) {
   return why;
 }
 
-// --jobs, else the sweep file's jobs, else the cores; at least 1, at most n.
+// Where the worker count came from, for a message.
+std::string jobs_given(const SweepFile& s, const SweepOptions& o) {
+  if (o.jobs > 0) return "--jobs " + std::to_string(o.jobs);
+  if (s.jobs > 0) return s.path + ": jobs = " + std::to_string(s.jobs);
+  return "the default (the CPUs)";
+}
+
+// A run is one thread: workers beyond the CPUs wait for them, each child holding its memory (a
+// grasp run about 300 MB), and their timings measure the wait. More than kJobsPerCpu a CPU is
+// refused (--jobs 4096 started 4096 children); more than one a CPU is warned of (jobs_warn).
+constexpr int kJobsPerCpu = 4;
+
+// --jobs, else the sweep file's jobs, else the CPUs this process may use; at most --max-jobs,
+// at most n (no worker without a run), at least 1. InputError beyond kJobsPerCpu a CPU.
 int worker_count(const SweepFile& s, const SweepOptions& o, size_t n) {
-  int jobs = o.jobs > 0 ? o.jobs : s.jobs > 0 ? s.jobs : static_cast<int>(std::thread::hardware_concurrency());
+  int jobs = o.jobs > 0 ? o.jobs : s.jobs > 0 ? s.jobs : cpus_usable();
   if (o.max_jobs > 0) jobs = std::min(jobs, o.max_jobs);
-  return std::max(1, std::min<int>(jobs, static_cast<int>(n)));
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(n)));
+  if (const int cpus = cpus_usable(); jobs > kJobsPerCpu * cpus)
+    throw InputError(jobs_given(s, o) + ": " + std::to_string(jobs) + " runs at a time on " + std::to_string(cpus) +
+                     " CPU(s) this process may use: expected at most " + std::to_string(kJobsPerCpu) + " per CPU, " +
+                     std::to_string(kJobsPerCpu * cpus) + " here (each run is one thread; --max-jobs caps the count)");
+  return jobs;
+}
+
+void jobs_warn(const SweepFile& s, const SweepOptions& o, size_t n) {
+  if (const int jobs = worker_count(s, o, n), cpus = cpus_usable(); jobs > cpus)
+    std::fprintf(stderr,
+                 "sabench sweep: warning: %s: %d runs at a time on %d CPU(s): they wait for the CPUs, and their "
+                 "timings (runs_timing.csv) include the wait\n",
+                 jobs_given(s, o).c_str(), jobs, cpus);
 }
 
 std::string host_name() {
@@ -148,7 +174,7 @@ void sweep_check(const SweepFile& s, const SweepOptions& o) {
     if (!ran[i] || result[i].exit.code == 0) continue;
     const RunSpec& r = distinct[i];
     std::string params;
-    for (const auto& a : r.params) params += (params.empty() ? "" : ", ") + a.set();
+    for (const auto& a : r.params) params += (params.empty() ? "" : ", ") + a.key + "=" + value_shortest(a.value);
     const std::string what = "run " + r.id + (params.empty() ? "" : " (" + params + ")");
     const ChildExit& e = result[i].exit;
     if (e.code == kExitUsage)
@@ -383,6 +409,9 @@ SweepOutcome sweep_run(const SweepFile& s, const SweepOptions& o) {
   // configuration, and only then the first side effect.
   DirLock dir_lock = sweep_dir_lock(o.out);  // a second sweep into the same directory is refused at once
   sweep_dir_check(o.out, s, runs, o.fresh);
+  jobs_warn(s, o, static_cast<size_t>(std::count_if(runs.begin(), runs.end(), [&](const RunSpec& r) {
+              return o.shard.has(r.index);
+            })));
   if (o.check) sweep_check(s, o);
   const bool created = !fs::exists(fs::symlink_status(o.out));
   auto scenes = sweep_dir_open(o.out, s, runs, o.fresh, dir_lock);  // the resumed runs' scenes

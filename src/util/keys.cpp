@@ -267,15 +267,11 @@ std::string Schema::suggest(const std::string& name) const {
 std::string nearest_names(const std::string& name, const std::vector<std::string>& choices) {
   // At most 2 edits, or a quarter of the name: "--check" is not near "--help" (3 edits).
   // Case aside: task.PSI is task.psi, MODULATION is modulation (3 and 10 edits).
-  const auto lower = [](std::string s) {
-    for (char& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    return s;
-  };
   const std::size_t limit = std::max<std::size_t>(2, name.size() / 4);
   std::size_t best = limit + 1;
   std::vector<std::string> near;
   for (const std::string& c : choices) {
-    const std::size_t d = edit_distance(lower(name), lower(c));
+    const std::size_t d = edit_distance(ascii_lower(name), ascii_lower(c));
     if (d > limit) continue;
     if (d < best) {
       best = d;
@@ -286,6 +282,12 @@ std::string nearest_names(const std::string& name, const std::vector<std::string
   }
   if (near.size() > 3) near.resize(3);
   return join(near, ", ");
+}
+
+std::string ascii_lower(std::string s) {
+  for (char& ch : s)
+    if (ch >= 'A' && ch <= 'Z') ch = static_cast<char>(ch - 'A' + 'a');
+  return s;
 }
 
 std::string join(const std::vector<std::string>& v, const char* sep) {

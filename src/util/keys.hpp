@@ -143,6 +143,8 @@ std::string value_text(const Value& v);
 // the same as " (did you mean X?)" for a message, "" if none: for modes, subcommands, cameras.
 std::string nearest_names(const std::string& name, const std::vector<std::string>& choices);
 std::string did_you_mean(const std::string& name, const std::vector<std::string>& choices);
+// s with ASCII letters in lower case: names compared case aside.
+std::string ascii_lower(std::string s);
 // "a, b, c" with sep ", ": for the lists in messages.
 std::string join(const std::vector<std::string>& v, const char* sep = ", ");
 
