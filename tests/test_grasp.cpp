@@ -387,6 +387,7 @@ TEST(CommandLog, RoundTripsAndHoldsSamples) {
 TEST(CommandLog, ReadForAReplayKeepsWhatItApplies) {
   const double dt = 0.02;
   std::vector<LogRow> rows;
+  rows.reserve(441);
   for (int i = 0; i < 400; ++i) rows.push_back({i * dt / 3.7, Vec3(i, -i, 0.5 * i), i % 7 < 3, 0.0});
   rows.push_back({rows.back().t, Vec3(1, 2, 3), true, 0.0});  // two rows at one time: the later one holds
   for (int k = 0; k < 40; ++k) rows.push_back({(120 + k) * dt, Vec3(k, 0, 0), false, 0.0});  // on cycle starts
