@@ -12,7 +12,7 @@ namespace sa::py {
 namespace {
 
 Value value_of(const pyb::handle& v, const std::string& key) {
-  const std::string what = "config['" + key + "']";
+  const std::string what = "config['" + text_cut(key) + "']";
   // bool before int: Python's True is an int.
   if (pyb::isinstance<pyb::bool_>(v)) return v.cast<bool>();
   if (pyb::isinstance<pyb::int_>(v)) return v.cast<std::int64_t>();
@@ -32,7 +32,7 @@ Value value_of(const pyb::handle& v, const std::string& key) {
     if (all_num) return seq.cast<std::vector<double>>();
     if (all_str) return seq.cast<std::vector<std::string>>();
     throw InputError(what + ": expected a list of numbers or a list of strings, got " +
-                     std::string(pyb::str(v).cast<std::string>()));
+                     text_cut(pyb::str(v).cast<std::string>()));
   }
   throw InputError(what + ": expected a bool, number, string or a list of numbers or strings, got " +
                    std::string(pyb::str(pyb::type::of(v)).cast<std::string>()));
@@ -41,10 +41,11 @@ Value value_of(const pyb::handle& v, const std::string& key) {
 void flatten(const pyb::dict& d, const std::string& prefix, Config& c) {
   for (const auto& [k, v] : d) {
     if (!pyb::isinstance<pyb::str>(k))
-      throw InputError("config: key " + pyb::repr(k).cast<std::string>() + ": expected a string (a dotted key)");
+      throw InputError("config: key " + text_cut(pyb::repr(k).cast<std::string>()) +
+                       ": expected a string (a dotted key)");
     const std::string key = prefix + k.cast<std::string>();
     if (pyb::isinstance<pyb::dict>(v)) flatten(pyb::reinterpret_borrow<pyb::dict>(v), key + ".", c);
-    else c.put(key, value_of(v, key), "config['" + key + "']");
+    else c.put(key, value_of(v, key), "config['" + text_cut(key) + "']");  // a NUL cut the message there
   }
 }
 
@@ -59,7 +60,7 @@ Config config_from_dict(const pyb::dict& d) {
 Schema schema_make(const std::string& name) {
   const ExperimentDef* def = experiment_find(name);
   if (!def)
-    throw InputError("experiment '" + name + "'" + did_you_mean(name, Registry<ExperimentDef>::names()) +
+    throw InputError("experiment '" + text_cut(name) + "'" + did_you_mean(name, Registry<ExperimentDef>::names()) +
                      ": expected one of " + Registry<ExperimentDef>::list());
   Schema s = def->schema();
   for (const ExperimentDef& other : experiment_defs())

@@ -178,8 +178,8 @@ class GraspSeat final : public Seat {
 
 void bind_grasp_env(pyb::module_& m) {
   bind_seat<GraspSeat>(m, "GraspSeat")
-      .def("record", &GraspSeat::record)
-      .def("result", &GraspSeat::result)
+      .def("record", &GraspSeat::record, InC())
+      .def("result", &GraspSeat::result, InC())
       .def_property_readonly("dt", &GraspSeat::dt)
       .def_property_readonly("order", &GraspSeat::order)
       .def_property_readonly("time_limit", &GraspSeat::time_limit);

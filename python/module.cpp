@@ -74,17 +74,19 @@ PYBIND11_MODULE(_sabench, m) {
     }
   });
   m.def("run", &py::run, py::pyb::arg("experiment"), py::pyb::arg("config"), py::pyb::arg("seed"), py::pyb::arg("out"),
-        py::pyb::arg("progress") = false);
+        py::pyb::arg("progress") = false, py::InC());
   m.def("experiments", [] {
     std::vector<std::string> names;
     for (const sa::ExperimentDef& d : sa::experiment_defs()) names.emplace_back(d.name);
     return names;
   });
-  m.def("schema", [](const std::string& name) { return sa::schema_json(py::schema_make(name)).dump(); });
+  m.def(
+      "schema", [](const std::string& name) { return sa::schema_json(py::schema_make(name)).dump(); }, py::InC());
   m.def("version", [] { return sa::build_info().version; });
   // summary.json of a sweep directory that keeps only runs.csv (the committed reference), as JSON text.
   m.def(
-      "sweep_summary", [](const std::string& dir) { return sa::sweep_summary(dir).dump(); }, py::pyb::arg("dir"));
+      "sweep_summary", [](const std::string& dir) { return sa::sweep_summary(dir).dump(); }, py::pyb::arg("dir"),
+      py::InC());
   py::bind_arbiter(m);
   py::bind_grasp_env(m);
   py::bind_spray_env(m);

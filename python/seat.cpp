@@ -96,6 +96,7 @@ pyb::tuple Seat::reset(std::uint64_t seed) {
   started_ = true;
   rv_.start();
   thread_ = std::thread([this] {
+    const CLocale c;  // a new thread starts in the process's locale
     try {
       run();
       rv_.end(nullptr);

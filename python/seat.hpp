@@ -112,10 +112,10 @@ class Seat {
 template <class T>
 pyb::class_<T> bind_seat(pyb::module_& m, const char* name) {
   pyb::class_<T> c(m, name);
-  c.def(pyb::init<const pyb::dict&, const std::string&>(), pyb::arg("config"), pyb::arg("seat"))
-      .def("reset", &T::reset, pyb::arg("seed"))
-      .def("step", &T::step, pyb::arg("action"))
-      .def("close", &T::close)
+  c.def(pyb::init<const pyb::dict&, const std::string&>(), pyb::arg("config"), pyb::arg("seat"), InC())
+      .def("reset", &T::reset, pyb::arg("seed"), InC())
+      .def("step", &T::step, pyb::arg("action"), InC())
+      .def("close", &T::close, InC())
       .def_property_readonly("action_low", &T::act_lo)
       .def_property_readonly("action_high", &T::act_hi)
       .def_property_readonly("observation_low", &T::obs_lo)

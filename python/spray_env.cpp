@@ -175,9 +175,9 @@ class SpraySeat final : public Seat {
 
 void bind_spray_env(pyb::module_& m) {
   bind_seat<SpraySeat>(m, "SpraySeat")
-      .def("record", &SpraySeat::record)
-      .def("result", &SpraySeat::result)
-      .def("history", &SpraySeat::history)
+      .def("record", &SpraySeat::record, InC())
+      .def("result", &SpraySeat::result, InC())
+      .def("history", &SpraySeat::history, InC())
       .def_property_readonly("dt", &SpraySeat::dt)
       .def_property_readonly("standoff", &SpraySeat::standoff)
       .def_property_readonly("avoid_radius", &SpraySeat::avoid_radius)

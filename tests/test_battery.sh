@@ -1426,6 +1426,141 @@ if [ -d "$pymod/sabench" ]; then
     py "register_arbiter('MODULATION', lambda x: x.g_H)"
   holds 1 "$w" "" "InputError: register_arbiter: 'P21' is the Python arbiter 'p21' in another case" -- \
     pyrun_c "import sabench; sabench.register_arbiter('p21', lambda x: x.g_H); sabench.register_arbiter('P21', lambda x: x.g_H)"
+echo "--- 22. eleventh round (the helper's): a user's scene, fake ffmpeg, locale, mounts, links, sticky, a link changed"
+# A user's scene with nan or inf (MuJoCo compiles it, warning only for NaN): the wall at nan was
+# never hit, every cycle "off the wall", exit 0; a wall of size inf gave "no cell got 0.1% of h*".
+sc22="$tmp/sc22" && mkdir -p "$sc22" && cp "$scenes"/*.xml "$sc22/"
+sed 's|size="0.01 0.6 0.5" pos="1.11 0 0.81"|size="0.01 0.6 0.5" pos="nan 0 0.81"|' "$scenes/spray.xml" >"$sc22/nanpos.xml"
+holds 2 "$w" "" "scene '$sc22/nanpos.xml': geom 'wall': geom_pos is nan: expected finite numbers" -- \
+  "${spray[@]}" --check --set "scene=$sc22/nanpos.xml"
+sed 's|size="0.01 0.6 0.5" pos="1.11 0 0.81"|size="inf 0.6 0.5" pos="1.11 0 0.81"|' "$scenes/spray.xml" >"$sc22/infsize.xml"
+holds 2 "$w" "" "scene '$sc22/infsize.xml': geom 'wall': geom_size is inf" -- "${spray[@]}" --out "$w/x" --set "scene=$sc22/infsize.xml"
+sed 's|timestep="0.002"|timestep="0.002" gravity="0 0 -inf"|' "$scenes/spray.xml" >"$sc22/grav.xml"
+holds 2 "$w" "" "scene '$sc22/grav.xml': option: gravity is -inf" -- "${spray[@]}" --check --set "scene=$sc22/grav.xml"
+sed 's|0.42 0.13 0.725 0.988771 0 0 0.149438|nan 0.13 0.725 0.988771 0 0 0.149438|' "$scenes/grasp.xml" >"$sc22/keynan.xml"
+holds 2 "$w" "" "scene '$sc22/keynan.xml': keyframe 'home': key_qpos is nan" -- "$sabench" grasp --check --set "scene=$sc22/keynan.xml"
+# The wall geom missing or not where the scene's wall chart is: material laid on the chart, every
+# cycle counted off the wall (exit 0).
+sed 's|<geom name="wall" type="box"[^>]*>||' "$scenes/spray.xml" >"$sc22/nowall.xml"
+holds 2 "$w" "" "scene '$sc22/nowall.xml': the wall chart's centre (1.1 0 0.81) is on no geom of group 2" -- \
+  "${spray[@]}" --check --set "scene=$sc22/nowall.xml"
+sed 's|size="0.01 0.6 0.5" pos="1.11 0 0.81"|size="0.01 0.6 0.5" pos="1.21 0 0.81"|' "$scenes/spray.xml" >"$sc22/moved.xml"
+holds 2 "$w" "" "is 0.1 m from the nearest geom of group 2" "where its numeric 'wall_plane' or 'wall_cylinder' puts it" -- \
+  "${spray[@]}" --check --set "scene=$sc22/moved.xml"
+# Fine: MuJoCo refuses these itself (no recursion, no crash), the message names the scene.
+sed 's|<include file="lwr4.xml"/>|<include file="lwr4.xml"/><include file="self.xml"/>|' "$scenes/spray.xml" >"$sc22/self.xml"
+holds 2 "$w" "" "scene '$sc22/self.xml': not a valid MJCF model: XML Error: File '$sc22/self.xml' already included" -- \
+  "${spray[@]}" --check --set "scene=$sc22/self.xml"
+sed -i 's|range="-2.96705972839036 2.96705972839036" damping="2.0"|range="0.5 0.5" damping="2.0"|' "$sc22/lwr4.xml"
+holds 2 "$w" "" "scene '$sc22/spray.xml': not a valid MJCF model: Error: range[0] should be smaller than range[1] in joint 'lwr_a1'" -- \
+  "${spray[@]}" --check --set "scene=$sc22/spray.xml"
+# An ffmpeg on PATH that is not Debian's: one that writes garbage was a success with an 8-byte
+# "video" (exit 0), one that writes nothing "cannot move the finished video into place", one that
+# hangs hung the run for ever. Now exit 1 naming what ffmpeg did, nothing left (the video and --out).
+mkdir -p "$tmp/ff22/garbage" "$tmp/ff22/none" "$tmp/ff22/hang"
+printf '#!/bin/sh\ncat >/dev/null\nfor a; do last=$a; done\necho garbage >"$last"\n' >"$tmp/ff22/garbage/ffmpeg"
+printf '#!/bin/sh\ncat >/dev/null\n' >"$tmp/ff22/none/ffmpeg"
+printf '#!/bin/sh\nexec sleep 1000\n' >"$tmp/ff22/hang/ffmpeg"
+chmod +x "$tmp"/ff22/*/ffmpeg
+holds 1 "$w" "" "video '$w/v22.mp4': ffmpeg exited 0 but wrote no MP4 video (8 bytes)" -- \
+  env PATH="$tmp/ff22/garbage:$PATH" "${spray[@]}" --out "$w/o22" --video "$w/v22.mp4"
+holds 1 "$w" "" "video '$w/v22.mp4': ffmpeg exited 0 but wrote no file" -- \
+  env PATH="$tmp/ff22/none:$PATH" "${spray[@]}" --out "$w/o22" --video "$w/v22.mp4"
+holds 1 "$w" "" "video '$w/o22/v.mp4': ffmpeg made no progress for 10 s" "and was stopped" -- \
+  env PATH="$tmp/ff22/hang:$PATH" timeout 60 "${spray[@]}" --out "$w/o22" --video "$w/o22/v.mp4"
+# SABENCH_DATA_DIR pointing nowhere on a resume: said as such (was "holds runs of another scene").
+holds 2 "$tmp/sw" "" "error: SABENCH_DATA_DIR='nowhere22': no scenes/ directory in it" -- \
+  env SABENCH_DATA_DIR=nowhere22 "$sabench" sweep "$tiny" --out "$tmp/sw"
+# An environment variable echoed in a message is cut (5000 characters on one line).
+holds 1 "$w" "" "GALLIUM_DRIVER='xxxxxxxx" "... (5000 characters)')" -- \
+  env GALLIUM_DRIVER="$(printf 'x%.0s' {1..5000})" "$sabench" render --scene spray --width 8 --height 8 --out "$w/r22.png"
+# Under ulimit -n a merge into a new directory made it and left it (exit 1), or refused the one it
+# had just made as "not empty and is not a sweep directory" (exit 2: an unreadable directory was "not
+# empty"). Now exit 1 with the system's reason and nothing left.
+rm -rf "$tmp/sh22a" "$tmp/sh22b"
+"$sabench" sweep "$tiny" --shard 1/2 --out "$tmp/sh22a" --quiet >/dev/null 2>&1
+"$sabench" sweep "$tiny" --shard 2/2 --out "$tmp/sh22b" --quiet >/dev/null 2>&1
+for n22 in 5 6; do
+  holds 1 "$w" "" "Too many open files" -- \
+    bash -c 'ulimit -n "$0" && exec "$1" merge "$2" "$3" --out "$4" --quiet' "$n22" "$sabench" "$tmp/sh22a" "$tmp/sh22b" "$w/m22"
+done
+# A sweep's log that is a hard link of a user's copy (cp -al, rsync --link-dest): a resume wrote
+# through it. The user's copy stays as it was.
+rm -rf "$tmp/hl22" && "$sabench" sweep "$tiny" --out "$tmp/hl22" --quiet >/dev/null 2>&1
+rm -rf "$tmp/hl22/runs/0001.json" "$tmp/hl22/runs/0001" && ln "$tmp/hl22/logs/0001.log" "$w/mylog22.txt"
+holds 0 "$w" "" -- "$sabench" sweep "$tiny" --out "$tmp/hl22" --quiet
+rm -f "$w/mylog22.txt"
+# Where mount is allowed (root): an --out, a reference or a file that is a mount point cannot be
+# renamed over (EBUSY): the whole job ran, then "cannot replace the old results", the work lost.
+if mkdir -p "$tmp/mnt22" && mount -t tmpfs -o size=1m tmpfs "$tmp/mnt22" 2>/dev/null; then
+  holds 2 "$w" "" "--out '$tmp/mnt22' is a mount point" "give a path inside it" -- "${spray[@]}" --out "$tmp/mnt22"
+  holds 2 "$w" "" "the reference '$tmp/mnt22' is a mount point" -- "$sabench" compare "$tmp/F" "$tmp/mnt22" --update
+  holds 0 "$w" "" -- "${spray[@]}" --out "$tmp/mnt22/in"
+  cp "$w/img.png" "$tmp/bind22.png" && cp "$w/img.png" "$tmp/src22.png" && mount --bind "$tmp/src22.png" "$tmp/bind22.png"
+  holds 2 "$w" "" "--out '$tmp/bind22.png' is a mount point" -- \
+    "$sabench" render --scene spray --width 8 --height 8 --out "$tmp/bind22.png"
+  umount "$tmp/bind22.png"
+  umount "$tmp/mnt22"
+else
+  echo "skip: no tmpfs mount (not root or no CAP_SYS_ADMIN)"
+fi
+# As another user (root here): a result of root's in a sticky directory cannot be replaced by
+# nobody (ran, then "Operation not permitted"; --check said valid); an existing directory whose
+# parent nobody cannot write is named as what fails (was "cannot create directory").
+if command -v setpriv >/dev/null && [ "$(id -u)" = 0 ]; then
+  nobody=(setpriv --reuid=65534 --regid=65534 --clear-groups)
+  chmod 755 "$tmp" && mkdir -m 1777 "$tmp/st22" && "${spray[@]}" --out "$tmp/st22/res" >/dev/null 2>&1 && chmod 777 "$tmp/st22/res"
+  holds 2 "$tmp/st22" "" "--out '$tmp/st22/res' belongs to another user (uid 0)" "a directory with the sticky bit" -- \
+    "${nobody[@]}" "${spray[@]}" --out "$tmp/st22/res"
+  holds 2 "$tmp/st22" "" "--out '$tmp/st22/res' belongs to another user (uid 0)" -- "${nobody[@]}" "${spray[@]}" --check --out "$tmp/st22/res"
+  mkdir -p "$tmp/ro22/d" && chmod 755 "$tmp/ro22" && chmod 777 "$tmp/ro22/d"
+  holds 1 "$tmp/ro22" "" "--out '$tmp/ro22/d': cannot create the hidden directory beside it that replaces it when complete: Permission denied" -- \
+    "${nobody[@]}" "${spray[@]}" --out "$tmp/ro22/d"
+else
+  echo "skip: no setpriv, or not root"
+fi
+if [ -d "$pymod/sabench" ]; then
+  # A symbolic link in --out's path re-pointed while the run works (here by the arbiter's first
+  # cycle): the later writes went through the new link (exit 1, the hidden partial directory left
+  # where the link first pointed). The result goes where the path led when the run began.
+  mkdir -p "$tmp/A22" "$tmp/B22" && ln -sfn "$tmp/A22" "$tmp/lnk22"
+  cat >"$tmp/lnk22.py" <<PY
+import os, sabench
+def swap(x):
+    if os.readlink("$tmp/lnk22") != "$tmp/B22":
+        os.remove("$tmp/lnk22")
+        os.symlink("$tmp/B22", "$tmp/lnk22")
+    return x.g_H
+sabench.register_arbiter("swap22", swap, assists=False)
+c = {"operator.points": 20, "operator.rows": 1, "run.approach_cycles": 5, "render.enabled": False, "mode": "swap22"}
+sabench.run("spray", c, out="$tmp/lnk22/res")
+assert sorted(os.listdir("$tmp/A22")) == ["res"] and os.listdir("$tmp/B22") == [], (os.listdir("$tmp/A22"), os.listdir("$tmp/B22"))
+PY
+  holds 0 "$w" "" -- pyrun "$tmp/lnk22.py"
+  # A key or an experiment name holding a NUL: the message ended at it ("config['task.psi").
+  holds 1 "$w" "" "InputError: config['task.psi\\x00x']: unknown key 'task.psi\\x00x'" -- \
+    pyrun_c "import sabench; sabench.run('spray', {'task.psi\0x': 0.3})"
+  holds 1 "$w" "" "InputError: experiment 'spr\\x00ay': expected one of" -- pyrun_c "import sabench; sabench.run('spr\0ay', {})"
+  # A Python program in another locale (locale.setlocale(LC_ALL, "") with LANG=de_DE.UTF-8): C's
+  # printf wrote 0,5 in the run's CSV and pandas failed reading it. Where localedef can make one.
+  if mkdir -p "$tmp/loc22" && localedef -i de_DE -f UTF-8 "$tmp/loc22/de_DE.UTF-8" >/dev/null 2>&1; then
+    cat >"$tmp/loc22.py" <<PY
+import locale, sabench
+c = {"operator.points": 20, "operator.rows": 1, "run.approach_cycles": 5, "render.enabled": False}
+a = sabench.run("spray", c, seed=1)
+locale.setlocale(locale.LC_ALL, "de_DE.UTF-8")
+b = sabench.run("spray", c, seed=1)
+e = sabench.SprayEnv("arbiter", c)
+e.reset(seed=1)
+e.step([0.0, 0.0, 0.0])
+assert a.metrics["cycles_digest"] == b.metrics["cycles_digest"] and len(b.cycles) == len(a.cycles), b.metrics
+assert locale.format_string("%.1f", 0.5) == "0,5"  # Python's own formatting keeps the user's locale
+PY
+    pyloc() { LOCPATH="$tmp/loc22" pyrun "$1"; }
+    holds 0 "$w" "" -- pyloc "$tmp/loc22.py"
+  else
+    echo "skip: localedef cannot make de_DE.UTF-8 here"
+  fi
 fi
 
 finish test_battery

@@ -49,8 +49,13 @@ std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream ss;
   if (in) ss << in.rdbuf();
-  if (!in || in.bad())
-    throw InputError("cannot read '" + path + "'" + (errno ? std::string(": ") + std::strerror(errno) : std::string()));
+  if (!in || in.bad()) {
+    const int err = errno;
+    const std::string what = "cannot read '" + path + "'" + (err ? std::string(": ") + std::strerror(err) : "");
+    // The system's limits are no fault of the file (exit 1, not 2).
+    if (err == EMFILE || err == ENFILE || err == ENOMEM || err == EIO) throw RuntimeError(what);
+    throw InputError(what);
+  }
   return ss.str();
 }
 

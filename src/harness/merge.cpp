@@ -138,7 +138,16 @@ MergeOutcome sweep_merge(const std::vector<std::string>& inputs, const std::stri
     for (const auto& rec : run_records(out)) same_sabench(out, rec), same_scene(out, rec);
   for (const auto& [i, src] : chosen) same_sabench(src.first, src.second), same_scene(src.first, src.second);
   const bool created = fs::symlink_status(out, ec).type() == fs::file_type::not_found;
-  const DirLock lock = sweep_dir_open_merge(out, first);
+  // A new --out made but not opened (a system failure: too many open files) goes too; a refusal
+  // (InputError: another sweep holds it) leaves what another made alone.
+  const DirLock lock = [&] {
+    try {
+      return sweep_dir_open_merge(out, first);
+    } catch (const RuntimeError&) {
+      if (created && !fs::remove(out, ec)) fs::remove_all(out, ec);  // rmdir takes no descriptor
+      throw;
+    }
+  }();
   const SignalScope signals;  // a signal stops the merge between two runs
   try {
     MergeOutcome m = merge_into(out, first, chosen, quiet);

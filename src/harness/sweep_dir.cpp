@@ -118,7 +118,11 @@ std::vector<std::string> record_files(const std::string& dir) {
 
 bool dir_empty(const std::string& dir) {
   std::error_code ec;
-  return fs::is_empty(dir, ec);
+  const bool empty = fs::is_empty(dir, ec);
+  // A directory that cannot be read is not "not empty" (under ulimit -n a new --out was so refused).
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw RuntimeError("--out '" + dir + "': cannot read: " + ec.message());
+  return empty;
 }
 
 // The first entry of dir that a sweep does not write (empty if none): the layout above, OutputDir's
@@ -171,13 +175,9 @@ std::map<std::string, std::string> check_records(const std::string& dir, const S
     if (scene.empty()) return;
     auto it = now.find(scene);
     if (it == now.end()) {
-      std::string d;
-      try {
-        d = scene_digest(scene_load(scene).get());
-      } catch (const std::exception& e) {
-        d = std::string("(it does not load: ") + e.what() + ")";
-      }
-      it = now.emplace(scene, d).first;
+      // A scene that does not load now is said as such (it was "another scene" when only
+      // SABENCH_DATA_DIR pointed elsewhere): the runs could not run with it either.
+      it = now.emplace(scene, scene_digest(scene_load(scene).get())).first;
     }
     if (it->second != was)
       throw InputError("--out '" + dir + "' holds runs of another scene: '" + path + "' ran scene '" + scene +

@@ -41,7 +41,7 @@ void gl_probe() {
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   const char* driver = std::getenv("GALLIUM_DRIVER");
-  const std::string env = driver ? std::string(" (GALLIUM_DRIVER='") + driver + "')" : "";
+  const std::string env = driver ? " (GALLIUM_DRIVER='" + text_cut(driver) + "')" : "";
   if (WIFSIGNALED(status))
     throw RuntimeError("OSMesa cannot create an OpenGL context: it crashed (" +
                        std::string(strsignal(WTERMSIG(status))) + ") while trying" + env +

@@ -1,6 +1,7 @@
 #include "render/video.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/socket.h>
@@ -8,14 +9,19 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
 #include <vector>
 
 #include "util/error.hpp"
+#include "util/output_dir.hpp"
 
 namespace sa {
 
@@ -88,9 +94,21 @@ std::string VideoWriter::finish() {
   std::string err;
   if (pid_ > 0) {
     int status = 0;
-    while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    long long last = progress();
+    int idle = 0;
+    std::string stalled;
+    for (int ticks = 0;; ++ticks) {
+      const pid_t r = waitpid(pid_, &status, WNOHANG);
+      if (r == pid_ || (r < 0 && errno != EINTR)) break;
+      if (ticks % 10 == 9 && stalled.empty() && !(stalled = stall_check(last, idle)).empty()) kill(pid_, SIGKILL);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     pid_ = -1;
+    if (!stalled.empty()) {
+      if (log_fd_ >= 0) ::close(log_fd_);
+      log_fd_ = -1;
+      return stalled + " after the last frame";
+    }
     // At -loglevel error any message is an error: ffmpeg 5.1 exits 0 after "Error writing trailer
     // ...: No space left on device", leaving a cut-off MP4 that no player opens.
     const std::string log = ffmpeg_log();
@@ -145,8 +163,23 @@ void VideoWriter::write(const Image& frame) {
                      std::to_string(height_));
   const unsigned char* p = frame.rgb.data();
   size_t left = frame.rgb.size();
+  long long last = progress();
+  int idle = 0;
   while (left > 0) {
-    const ssize_t n = send(fd_, p, left, MSG_NOSIGNAL);
+    // Wait for room on the socket a second at a time, so that an ffmpeg that reads nothing and
+    // works on nothing is found (it blocked send for ever).
+    pollfd pfd{fd_, POLLOUT, 0};
+    if (const int r = poll(&pfd, 1, 1000); r == 0) {
+      if (const std::string stalled = stall_check(last, idle); !stalled.empty()) {
+        kill(pid_, SIGKILL);
+        finish();
+        discard();
+        throw RuntimeError("video '" + name_ + "': " + stalled + " (frame " + std::to_string(frames_ + 1) + ")");
+      }
+      continue;
+    }
+    const ssize_t n = send(fd_, p, left, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) continue;
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       const std::string why = std::strerror(errno), err = finish();
@@ -166,6 +199,15 @@ void VideoWriter::close() {
     discard();
     throw RuntimeError("video '" + name_ + "': " + err);
   }
+  // ffmpeg (or whatever answers to the name on PATH) exited 0: what it wrote must be an MP4.
+  if (!file_has_format(partial_, kMp4Format)) {
+    std::error_code size_ec;
+    const auto size = fs::file_size(partial_, size_ec);
+    discard();
+    throw RuntimeError("video '" + name_ + "': ffmpeg exited 0 but wrote " +
+                       (size_ec ? std::string("no file") : "no MP4 video (" + std::to_string(size) + " bytes)") +
+                       ": expected Debian's ffmpeg on PATH (scripts/install-deps)");
+  }
   std::error_code ec;
   fs::rename(partial_, path_, ec);
   if (ec) {
@@ -173,6 +215,31 @@ void VideoWriter::close() {
     throw RuntimeError("video '" + name_ + "': cannot move the finished video into place: " + ec.message());
   }
   partial_.clear();
+}
+
+long long VideoWriter::progress() const {
+  long long ticks = 0;
+  std::ifstream stat("/proc/" + std::to_string(pid_) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  // Fields 14 and 15 (utime, stime) follow the command name, which may hold blanks: after ')'.
+  if (const auto at = text.rfind(')'); at != std::string::npos) {
+    std::istringstream rest(text.substr(at + 1));
+    std::string field;
+    for (int i = 3; i <= 15 && rest >> field; ++i)
+      if (i >= 14) ticks += std::atoll(field.c_str());
+  }
+  std::error_code ec;
+  const auto size = fs::file_size(partial_, ec);
+  return ticks + (ec ? 0 : static_cast<long long>(size));
+}
+
+std::string VideoWriter::stall_check(long long& last, int& idle) {
+  const long long now = progress();
+  idle = now == last ? idle + 1 : 0;
+  last = now;
+  if (idle < kStallSeconds) return {};
+  return "ffmpeg made no progress for " + std::to_string(kStallSeconds) +
+         " s (no CPU time used, its file did not grow) and was stopped";
 }
 
 void ffmpeg_check(const std::string& what) {

@@ -20,6 +20,10 @@ namespace sa {
 
 class VideoWriter {
  public:
+  // How long ffmpeg may make no progress (no CPU time, its file not growing) while sabench waits
+  // for it to take a frame or to finish: a fake or stuck ffmpeg on PATH hung the run for ever.
+  static constexpr int kStallSeconds = 10;
+
   // Starts ffmpeg for frames of width x height (both even: 4:2:0 chroma needs it) at fps frames
   // per second. Throws InputError for a bad size or rate or a path that is an existing non-file,
   // RuntimeError if ffmpeg cannot be started (not installed: scripts/install-deps). Messages name
@@ -47,6 +51,10 @@ class VideoWriter {
   std::string finish();
   void discard();  // removes the partial file
   std::string ffmpeg_log() const;
+  // ffmpeg's CPU time (clock ticks) plus the size of the file it writes: what changes while it
+  // works. Unchanged for kStallSeconds while sabench waits on it, ffmpeg is stopped as hung.
+  long long progress() const;
+  std::string stall_check(long long& last, int& idle);
 
   std::string path_, name_, partial_;
   int width_ = 0, height_ = 0, fps_ = 0, frames_ = 0;

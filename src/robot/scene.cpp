@@ -11,8 +11,12 @@
 #include <mutex>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
+
+#include <mujoco/mjxmacro.h>
 
 #include "util/data_dir.hpp"
 #include "util/hash.hpp"
@@ -30,6 +34,53 @@ namespace {
 // several threads, hence the lock.
 std::mutex g_names_lock;
 std::map<const mjModel*, std::string> g_names;
+
+// Which element row i of a model array with nr rows belongs to, for the message ("geom 'wall'").
+std::string element_name(const mjModel* m, const std::string& nr, int i) {
+  static const std::map<std::string, std::pair<mjtObj, const char*>> kinds = {
+      {"nbody", {mjOBJ_BODY, "body"}},       {"njnt", {mjOBJ_JOINT, "joint"}},
+      {"ngeom", {mjOBJ_GEOM, "geom"}},       {"nsite", {mjOBJ_SITE, "site"}},
+      {"ncam", {mjOBJ_CAMERA, "camera"}},    {"nlight", {mjOBJ_LIGHT, "light"}},
+      {"neq", {mjOBJ_EQUALITY, "equality"}}, {"ntendon", {mjOBJ_TENDON, "tendon"}},
+      {"nu", {mjOBJ_ACTUATOR, "actuator"}},  {"nsensor", {mjOBJ_SENSOR, "sensor"}},
+      {"nkey", {mjOBJ_KEY, "keyframe"}},     {"npair", {mjOBJ_PAIR, "pair"}},
+      {"nhfield", {mjOBJ_HFIELD, "hfield"}}};
+  if (nr == "nv") return element_name(m, "njnt", m->dof_jntid[i]);
+  const auto it = kinds.find(nr);
+  if (it == kinds.end()) return {};
+  const char* name = mj_id2name(m, it->second.first, i);
+  return std::string(it->second.second) + " " + (name && *name ? "'" + std::string(name) + "'" : std::to_string(i));
+}
+
+// MuJoCo 2.2.2 compiles nan and inf in an attribute (a warning for NaN, nothing for inf) into a
+// model whose rays and contacts then quietly miss: a wall at nan sprays nothing "off the wall".
+// Every real number of the compiled model must be finite; the message names the element and field.
+void model_finite_check(const mjModel* m, const std::string& path) {
+  const auto fail = [&](const std::string& where, const char* field, double v) {
+    std::ostringstream value;
+    value << v;
+    throw InputError("key 'scene': scene '" + text_cut(path) + "': " + (where.empty() ? "" : where + ": ") + field +
+                     " is " + value.str() + ": expected finite numbers");
+  };
+#define X(type, name) \
+  if (!std::isfinite(m->opt.name)) fail("option", #name, m->opt.name);
+  MJOPTION_FLOATS
+#undef X
+#define X(name, n)              \
+  for (int k = 0; k < (n); ++k) \
+    if (!std::isfinite(m->opt.name[k])) fail("option", #name, m->opt.name[k]);
+  MJOPTION_VECTORS
+#undef X
+  MJMODEL_POINTERS_PREAMBLE(m)
+#define X(type, name, nr, nc)                                                                                       \
+  if constexpr (std::is_same_v<type, mjtNum>) {                                                                     \
+    const long cols = (nc);                                                                                         \
+    for (long k = 0; k < long(m->nr) * cols; ++k)                                                                   \
+      if (!std::isfinite(double(m->name[k]))) fail(element_name(m, #nr, int(k / cols)), #name, double(m->name[k])); \
+  }
+  MJMODEL_POINTERS
+#undef X
+}
 
 }  // namespace
 
@@ -98,6 +149,7 @@ ModelPtr scene_load(const std::string& name_or_path) {
       if (c == '\n') c = ' ';
     throw InputError("key 'scene': scene '" + path + "': not a valid MJCF model: " + msg);
   }
+  model_finite_check(m.get(), path);
   std::lock_guard<std::mutex> lock(g_names_lock);
   g_names[m.get()] = path;
   return m;

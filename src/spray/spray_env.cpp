@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+
+#include "robot/scene.hpp"
+#include "util/error.hpp"
 
 namespace sa {
 
@@ -10,6 +14,27 @@ namespace {
 constexpr int kWallGroup = 2;  // the wall geoms' group in the spray scenes
 
 }  // namespace
+
+void wall_geom_check(const mjModel* m, const Wall& w) {
+  const DataPtr d = data_make(m);
+  scene_reset(m, d.get(), "home");
+  // A ray onto the chart's centre from 0.1 m in front of it must meet a wall geom there (1 mm).
+  constexpr double kAhead = 0.1, kTol = 1e-3;
+  const Vec3 p = wall_point(w, 0, 0), n = wall_normal(w, 0, 0);
+  const Vec3 o = p + kAhead * n, dir = -n;
+  mjtByte groups[mjNGROUP] = {0};
+  groups[kWallGroup] = 1;
+  int geom = -1;
+  const double dist = mj_ray(m, d.get(), o.data(), dir.data(), groups, 1, -1, &geom);
+  if (dist >= 0 && std::abs(dist - kAhead) <= kTol) return;
+  std::ostringstream what;
+  what << scene_name(m) << ": the wall chart's centre (" << p.x() << " " << p.y() << " " << p.z() << ") is ";
+  if (dist < 0) what << "on no geom of group " << kWallGroup;
+  else what << std::abs(dist - kAhead) << " m from the nearest geom of group " << kWallGroup;
+  what << ": expected the spray surface's geoms (group " << kWallGroup
+       << ") where its numeric 'wall_plane' or 'wall_cylinder' puts it";
+  throw InputError(what.str());
+}
 
 SprayEnv::SprayEnv(const mjModel* m, const Arm& arm, int nozzle_site, const Wall& wall, double psi,
                    const DepositionParams& dep, double dt)

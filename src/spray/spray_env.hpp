@@ -8,6 +8,11 @@
 
 namespace sa {
 
+// The wall geoms (geom group 2) must be where the scene's wall chart is: phi_t is found on the
+// geoms, the material laid on the chart. A scene whose wall geom is missing or elsewhere sprayed
+// the chart with every cycle counted "off the wall". InputError naming the scene otherwise.
+void wall_geom_check(const mjModel* m, const Wall& w);
+
 class SprayEnv final : public Environment {
  public:
   SprayEnv(const mjModel* m, const Arm& arm, int nozzle_site, const Wall& wall, double psi, const DepositionParams& dep,

@@ -169,6 +169,7 @@ std::unique_ptr<SpraySetup> spray_setup(Settings& s) {
   g->arm = arm_make(g->m.get());
   g->nozzle = scene_id(g->m.get(), mjOBJ_SITE, "nozzle");
   g->wall = wall_from_model(g->m.get());
+  wall_geom_check(g->m.get(), g->wall);
   g->acting = spray_resolve(s, g->m.get());
   s.read([&](KeyVisitor& v) { spray_keys(v, g->p); });
   g->mod = modulation_params(s);

@@ -5,6 +5,7 @@
 #include <pthread.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -537,6 +538,46 @@ bool dir_first_checks(const std::string& dir, bool follow_link, const std::strin
   return true;
 }
 
+// A finished result is renamed into place over the old one, which a mount point refuses (EBUSY,
+// EXDEV): a run into a tmpfs or bind mount's root ran the whole job and then lost it, exit 1.
+void refuse_mount_point(const fs::path& p, const std::string& what) {
+  struct statx sx {};
+  if (statx(AT_FDCWD, p.c_str(), AT_SYMLINK_NOFOLLOW, 0, &sx) != 0) return;
+  bool root = false;
+  if (sx.stx_attributes_mask & STATX_ATTR_MOUNT_ROOT) {
+    root = (sx.stx_attributes & STATX_ATTR_MOUNT_ROOT) != 0;
+  } else {  // an older kernel: another device than the parent's (a bind mount is not seen)
+    struct stat self {};
+    struct stat parent {};
+    root = stat(p.c_str(), &self) == 0 && stat(p.parent_path().c_str(), &parent) == 0 && self.st_dev != parent.st_dev;
+  }
+  if (root)
+    throw InputError(what + " is a mount point: sabench puts a finished result in place by renaming it over the " +
+                     "old one, which a mount point refuses; give a path inside it");
+}
+
+// Whether this process may remove or rename another user's entry in a sticky directory (CAP_FOWNER).
+bool may_override_sticky() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("CapEff:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> 3) & 1;  // CAP_FOWNER = 3
+  return geteuid() == 0;
+}
+
+// In a directory with the sticky bit (/tmp) only the owner of an entry or of the directory may
+// rename it: another user's result was run into and then "cannot replace the old results:
+// Operation not permitted", the work lost.
+void refuse_sticky_other(const fs::path& p, const std::string& what) {
+  struct stat self {};
+  struct stat parent {};
+  if (lstat(p.c_str(), &self) != 0 || stat(p.parent_path().c_str(), &parent) != 0) return;
+  if (!(parent.st_mode & S_ISVTX) || self.st_uid == geteuid() || parent.st_uid == geteuid() || may_override_sticky())
+    return;
+  throw InputError(what + " belongs to another user (uid " + std::to_string(self.st_uid) + ") in '" +
+                   p.parent_path().string() +
+                   "', a directory with the sticky bit: only its owner may replace it; give another path");
+}
+
 }  // namespace
 
 bool output_dir_exists(const std::string& dir, bool follow_link) {
@@ -558,6 +599,8 @@ void output_dir_check(const std::string& dir, OutputKind kind) {
       output_refuse_reference(dir, what);
       return;
     }
+    refuse_mount_point(normal_path(dir), what);
+    refuse_sticky_other(normal_path(dir), what);
     const std::string ref = reference_holding(dir);
     std::error_code ec;
     if (ref.empty() && fs::is_empty(normal_path(dir), ec)) return;
@@ -572,10 +615,19 @@ void output_dir_check(const std::string& dir, OutputKind kind) {
   const std::string what = "--out '" + dir + "'";
   if (!output_dir_exists(dir, /*follow_link=*/false)) return;
   const fs::path p = normal_path(dir);
+  refuse_mount_point(p, what);
+  refuse_sticky_other(p, what);
   const std::string f = foreign_entry(p);
   if (!f.empty())
     throw InputError(what + " is not empty and is not a sabench result (it holds '" + f +
                      "'): sabench replaces only a directory it wrote; give a new or empty directory");
+}
+
+bool file_has_format(const std::string& path, const FileFormat& f) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(f.offset + f.magic.size(), '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  return in && head.compare(f.offset, f.magic.size(), f.magic) == 0;
 }
 
 void output_file_check(const std::string& path, const FileFormat& f, const std::string& option) {
@@ -596,10 +648,9 @@ void output_file_check(const std::string& path, const FileFormat& f, const std::
                      (p.filename() == f.ext ? " after a name (alone it is a hidden file's whole name)" : "") +
                      " (sabench writes " + f.name + " there)");
   if (st.type() == fs::file_type::not_found) return;
-  std::ifstream in(p, std::ios::binary);
-  std::string head(f.offset + f.magic.size(), '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  if (!in || head.compare(f.offset, f.magic.size(), f.magic) != 0)
+  refuse_mount_point(p, what);
+  refuse_sticky_other(p, what);
+  if (!file_has_format(p.string(), f))
     throw InputError(what + " exists and is not a file sabench wrote (not " + f.name + "): give another path");
 }
 
@@ -636,11 +687,15 @@ std::set<std::string> g_partials;
 // missing parents made (into made), stale partials of earlier runs removed, the signal handler's
 // slot claimed before the directory exists (a signal then finds nothing to remove). Throws
 // RuntimeError "OPTION 'PATH': FAILED: ..." with everything undone.
-std::string partial_make(const std::string& path, const std::string& option, const char* failed,
+std::string partial_make(const std::string& path, const std::string& option, const std::string& failed,
                          std::vector<std::string>& made, int& slot) {
-  const fs::path p = normal_path(path);
   const std::string what = option + " '" + path + "'";
   made = output_parents_make(path, option);
+  // In the parent's real directory, where the commit renames it too: a symbolic link in the path
+  // changed while the run went on sent its later writes elsewhere (exit 1, the partial left behind).
+  std::error_code real_ec;
+  const fs::path given = normal_path(path), real = fs::canonical(given.parent_path(), real_ec);
+  const fs::path p = real_ec ? given : real / given.filename();
   output_dir_remove_stale(p.parent_path().string(), p.filename().string());
   std::string dir = hidden_sibling(p, ".partial-").string();
   if (const std::lock_guard<std::mutex> lock(g_partials_mutex); !g_partials.insert(dir).second) {
@@ -678,11 +733,24 @@ void partial_drop(const std::string& dir, const std::vector<std::string>& made, 
 
 }  // namespace
 
+namespace {
+
+// What partial_make failed to make for a directory output: an existing one is replaced by a hidden
+// sibling, so its parent must be writable (said "cannot create directory" of a directory that exists).
+std::string dir_failed(const std::string& dir) {
+  std::error_code ec;
+  return fs::symlink_status(normal_path(dir), ec).type() == fs::file_type::not_found
+             ? "cannot create directory"
+             : "cannot create the hidden directory beside it that replaces it when complete";
+}
+
+}  // namespace
+
 void output_writable_check(const std::string& path, const std::string& option, bool file) {
   std::vector<std::string> made;
   int slot = -1;
   const std::string dir =
-      partial_make(path, option, file ? "cannot create a file beside it" : "cannot create directory", made, slot);
+      partial_make(path, option, file ? "cannot create a file beside it" : dir_failed(path), made, slot);
   partial_drop(dir, made, /*committed=*/false, slot);
 }
 
@@ -703,8 +771,7 @@ OutputDir::OutputDir(std::string dir, OutputKind kind) : dir_(std::move(dir)), k
   output_dir_check(dir_, kind_);
   std::error_code ec;
   existed_ = fs::symlink_status(normal_path(dir_), ec).type() != fs::file_type::not_found;
-  tmp_ = partial_make(dir_, kind_ == OutputKind::Reference ? "the reference" : "--out", "cannot create directory",
-                      made_, slot_);
+  tmp_ = partial_make(dir_, kind_ == OutputKind::Reference ? "the reference" : "--out", dir_failed(dir_), made_, slot_);
 }
 
 OutputDir::~OutputDir() { partial_drop(tmp_, made_, committed_, slot_); }
@@ -712,7 +779,7 @@ OutputDir::~OutputDir() { partial_drop(tmp_, made_, committed_, slot_); }
 std::string OutputDir::file(const std::string& name) const { return (fs::path(tmp_) / name).string(); }
 
 void OutputDir::commit() {
-  const fs::path p = normal_path(dir_);
+  const fs::path p = fs::path(tmp_).parent_path() / normal_path(dir_).filename();  // beside tmp_ (partial_make)
   std::error_code ec;
   if (kind_ == OutputKind::Run) {
     std::string manifest = std::string(kManifestHeader) + "\n";
@@ -726,7 +793,7 @@ void OutputDir::commit() {
   }
   // Checked again: something may have appeared in dir while the run went on.
   try {
-    output_dir_check(dir_, kind_);
+    output_dir_check(p.string(), kind_);
   } catch (const InputError& e) {
     throw RuntimeError(std::string(e.what()) + " (it changed while the run went on; nothing was replaced)");
   }
@@ -785,15 +852,15 @@ OutputFile::OutputFile(std::string path, const FileFormat& f, std::string option
 OutputFile::~OutputFile() { partial_drop(dir_, made_, committed_, slot_); }
 
 void OutputFile::commit() {
+  const fs::path p = fs::path(dir_).parent_path() / normal_path(path_).filename();  // beside dir_ (partial_make)
   try {
-    output_file_check(path_, format_, option_);
+    output_file_check(p.string(), format_, option_);
   } catch (const InputError& e) {
     throw RuntimeError(std::string(e.what()) + " (it changed while the run went on; nothing was replaced)");
   }
   std::error_code ec;
   {
     const SignalsBlocked blocked;  // the rename and the state change are not interrupted
-    const fs::path p = normal_path(path_);
     if (existed_) fs::rename(tmp_, p, ec);
     else ec = std::error_code(rename_new(tmp_, p), std::generic_category());
     if (ec == std::errc::file_exists)

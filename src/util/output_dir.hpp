@@ -140,6 +140,8 @@ struct FileFormat {
 inline constexpr FileFormat kPngFormat{".png", {"\x89PNG\r\n\x1a\n", 8}, 0, "a PNG image"};  // PNG's signature
 inline constexpr FileFormat kMp4Format{".mp4", "ftyp", 4, "an MP4 video"};
 inline constexpr FileFormat kReportFormat{".md", "<!-- sabench compare report -->", 0, "a sabench compare report"};
+// Whether the file at path begins as f's files do (its signature at f.offset).
+bool file_has_format(const std::string& path, const FileFormat& f);
 
 // Throws InputError (naming --out 'dir' and what is there) unless dir may be written as an
 // OutputDir of that kind: missing (under existing directories or none), an empty directory, or an
