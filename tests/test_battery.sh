@@ -1447,6 +1447,15 @@ holds 2 "$w" "" "scene '$sc22/nowall.xml': the wall chart's centre (1.1 0 0.81) 
 sed 's|size="0.01 0.6 0.5" pos="1.11 0 0.81"|size="0.01 0.6 0.5" pos="1.21 0 0.81"|' "$scenes/spray.xml" >"$sc22/moved.xml"
 holds 2 "$w" "" "is 0.1 m from the nearest geom of group 2" "where its numeric 'wall_plane' or 'wall_cylinder' puts it" -- \
   "${spray[@]}" --check --set "scene=$sc22/moved.xml"
+# A FIFO named by a scene's include or mesh file: MuJoCo's open waited for a writer for ever.
+mkfifo "$sc22/fifo.xml" "$sc22/fifo.stl"
+sed 's|<include file="lwr4.xml"/>|<include file="lwr4.xml"/><include file="fifo.xml"/>|' "$scenes/spray.xml" >"$sc22/incfifo.xml"
+holds 2 "$w" "" "scene '$sc22/incfifo.xml': file '$sc22/fifo.xml' (named in '$sc22/incfifo.xml') is a FIFO: expected a regular file" -- \
+  timeout 30 "${spray[@]}" --check --set "scene=$sc22/incfifo.xml"
+sed 's|<geom name="floor" type="plane"|<geom name="m" type="mesh" mesh="f"/><geom name="floor" type="plane"|; s|</asset>|<mesh name="f" file="fifo.stl"/></asset>|' \
+  "$scenes/spray.xml" >"$sc22/meshfifo.xml"
+holds 2 "$w" "" "file '$sc22/fifo.stl' (named in '$sc22/meshfifo.xml') is a FIFO" -- \
+  timeout 30 "$sabench" render --scene "$sc22/meshfifo.xml" --width 8 --height 8 --out "$w/r22.png"
 # Fine: MuJoCo refuses these itself (no recursion, no crash), the message names the scene.
 sed 's|<include file="lwr4.xml"/>|<include file="lwr4.xml"/><include file="self.xml"/>|' "$scenes/spray.xml" >"$sc22/self.xml"
 holds 2 "$w" "" "scene '$sc22/self.xml': not a valid MJCF model: XML Error: File '$sc22/self.xml' already included" -- \

@@ -83,7 +83,7 @@ pid_t child_start(const std::vector<std::string>& argv, const std::string& log_p
   // A new file, never the old one truncated: a log there may be a hard link of a user's copy
   // (cp -al, rsync --link-dest), which a resume wrote through.
   if (unlink(log_path.c_str()) != 0 && errno != ENOENT)
-    throw RuntimeError("cannot replace '" + log_path + "': " + std::strerror(errno));
+    throw RuntimeError("cannot write '" + log_path + "': " + std::strerror(errno));
   const int log = open(log_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (log < 0) throw RuntimeError("cannot write '" + log_path + "': " + std::strerror(errno));
   try {

@@ -1,5 +1,6 @@
 #include "robot/scene.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -133,8 +134,58 @@ std::string scene_path(const std::string& name_or_path) {
                    "/); expected an MJCF .xml path or a scene name (" + names + ")");
 }
 
+namespace {
+
+// The values of attribute `name` in XML text (name="X"), by a plain scan: std::regex is slow and
+// recursive on a large scene.
+std::vector<std::string> attribute_values(const std::string& text, const std::string& name) {
+  std::vector<std::string> out;
+  for (std::size_t at = text.find(name); at != std::string::npos; at = text.find(name, at + 1)) {
+    if (at > 0 && (std::isalnum(static_cast<unsigned char>(text[at - 1])) || text[at - 1] == '_')) continue;
+    std::size_t i = at + name.size();
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    if (i >= text.size() || text[i] != '=') continue;
+    for (++i; i < text.size() && std::isspace(static_cast<unsigned char>(text[i]));) ++i;
+    if (i >= text.size() || text[i] != '"') continue;
+    const std::size_t close = text.find('"', i + 1);
+    if (close == std::string::npos) break;
+    out.push_back(text.substr(i + 1, close - i - 1));
+  }
+  return out;
+}
+
+// The files a scene names (include, mesh, texture, ... file="X"; MuJoCo 2.2.2 takes X relative to
+// the main file's directory, after meshdir, texturedir or assetdir): one that exists and is no
+// regular file or directory is refused before MuJoCo opens it (a FIFO there hung the load for ever).
+void scene_files_check(const std::string& path) {
+  const std::string base = fs::path(path).parent_path().string();
+  std::vector<std::string> todo{path}, dirs{""};
+  std::set<std::string> seen{path};
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    std::ifstream in(todo[i]);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const char* d : {"meshdir", "texturedir", "assetdir"})
+      for (const auto& v : attribute_values(text, d)) dirs.push_back(v);
+    for (const auto& v : attribute_values(text, "file")) {
+      if (v.empty()) continue;
+      for (const std::string& dir : dirs) {
+        const std::string f = (base.empty() ? "" : base + "/") + (dir.empty() ? "" : dir + "/") + v;
+        const std::string kind = path_kind(f, /*follow=*/true);
+        if (kind == "a regular file" && fs::path(f).extension() == ".xml" && seen.insert(f).second)
+          todo.push_back(f);  // an included file names files too
+        else if (kind != "nothing" && kind != "a regular file" && kind != "a directory")
+          throw InputError("key 'scene': scene '" + text_cut(path) + "': file '" + text_cut(f) + "' (named in '" +
+                           text_cut(todo[i]) + "') is " + kind + ": expected a regular file");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 ModelPtr scene_load(const std::string& name_or_path) {
   const std::string path = scene_path(name_or_path);
+  scene_files_check(path);
   // A file there that cannot be read: the system's reason (MuJoCo says XML_ERROR_FILE_NOT_FOUND).
   errno = 0;
   if (!std::ifstream(path))
