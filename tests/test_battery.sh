@@ -1375,7 +1375,7 @@ PY
     pyrun_c "import sabench; sabench.register_arbiter('p20', lambda x: x.g_H); sabench.register_arbiter('direct', lambda x: x.g_H)"
 fi
 
-# ---- Section 21 (eleventh round, main's cases) ----
+echo "--- 21. eleventh round (issue 19, main's cases): a command log read as far as a trial replays it, --jobs bounded, messages"
 # A command log is read no further than the trial replays: 2*10^5 rows to 10^4 s for a 1 s trial
 # were all read (10^7 rows took 44 s and 0.9 GB for a 2 s trial), on every trial. Now the rows a
 # replay applies (the last of those that first apply at one cycle) up to the first past
@@ -1426,6 +1426,8 @@ if [ -d "$pymod/sabench" ]; then
     py "register_arbiter('MODULATION', lambda x: x.g_H)"
   holds 1 "$w" "" "InputError: register_arbiter: 'P21' is the Python arbiter 'p21' in another case" -- \
     pyrun_c "import sabench; sabench.register_arbiter('p21', lambda x: x.g_H); sabench.register_arbiter('P21', lambda x: x.g_H)"
+fi
+
 echo "--- 22. eleventh round (the helper's): a user's scene, fake ffmpeg, locale, mounts, links, sticky, a link changed"
 # A user's scene with nan or inf (MuJoCo compiles it, warning only for NaN): the wall at nan was
 # never hit, every cycle "off the wall", exit 0; a wall of size inf gave "no cell got 0.1% of h*".
@@ -1549,7 +1551,7 @@ PY
   # A key or an experiment name holding a NUL: the message ended at it ("config['task.psi").
   holds 1 "$w" "" "InputError: config['task.psi\\x00x']: unknown key 'task.psi\\x00x'" -- \
     pyrun_c "import sabench; sabench.run('spray', {'task.psi\0x': 0.3})"
-  holds 1 "$w" "" "InputError: experiment 'spr\\x00ay': expected one of" -- pyrun_c "import sabench; sabench.run('spr\0ay', {})"
+  holds 1 "$w" "" "InputError: experiment 'spr\\x00ay' (did you mean spray?): expected one of" -- pyrun_c "import sabench; sabench.run('spr\0ay', {})"
   # A Python program in another locale (locale.setlocale(LC_ALL, "") with LANG=de_DE.UTF-8): C's
   # printf wrote 0,5 in the run's CSV and pandas failed reading it. Where localedef can make one.
   if mkdir -p "$tmp/loc22" && localedef -i de_DE -f UTF-8 "$tmp/loc22/de_DE.UTF-8" >/dev/null 2>&1; then
