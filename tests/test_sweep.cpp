@@ -286,6 +286,11 @@ TEST(Compare, EqualWithinToleranceAndDifferingValuesDigestsAndTimingBands) {
   EXPECT_EQ(c.sweeps[0].digests_differ, 1);
   EXPECT_EQ(c.sweeps[0].timings_out, 1);
 
+  fake_root(base + "/spelled", "0.96099999999999997", "d1", "0.002");  // 0.961 in 17 digits: one double, equal
+  c = reference_compare(base + "/spelled", base + "/ref");
+  EXPECT_EQ(c.sweeps[0].values_within, 0);
+  EXPECT_EQ(c.sweeps[0].values_differ, 0);
+
   fake_root(base + "/nan", "0.961", "d1", "nan");  // a timing median that is no number: said, not dropped
   c = reference_compare(base + "/nan", base + "/ref");
   EXPECT_TRUE(c.matches()) << c.markdown();

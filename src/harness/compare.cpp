@@ -204,10 +204,12 @@ SweepComparison compare_sweep(const std::string& name, const std::string& fresh,
         continue;
       }
       double x = 0, y = 0;
-      if (nv == rv) {
+      const bool numbers = number(nv, x) && number(rv, y);
+      // One number in two spellings is equal: 0.005 and 0.0050000000000000001 (a parameter's cell
+      // before sabench wrote the shortest text) are one double.
+      if (nv == rv || (numbers && x == y)) {
         ++c.values_equal;
-      } else if (number(nv, x) && number(rv, y) &&
-                 std::abs(x - y) <= o.abs_tol + o.rel_tol * std::max(std::abs(x), std::abs(y))) {
+      } else if (numbers && std::abs(x - y) <= o.abs_tol + o.rel_tol * std::max(std::abs(x), std::abs(y))) {
         ++c.values_within;
       } else {
         ++c.values_differ;
