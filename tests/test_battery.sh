@@ -1491,10 +1491,14 @@ holds 1 "$w" "" "GALLIUM_DRIVER='xxxxxxxx" "... (5000 characters)')" -- \
 rm -rf "$tmp/sh22a" "$tmp/sh22b"
 "$sabench" sweep "$tiny" --shard 1/2 --out "$tmp/sh22a" --quiet >/dev/null 2>&1
 "$sabench" sweep "$tiny" --shard 2/2 --out "$tmp/sh22b" --quiet >/dev/null 2>&1
-for n22 in 5 6; do
-  holds 1 "$w" "" "Too many open files" -- \
-    bash -c 'ulimit -n "$0" && exec "$1" merge "$2" "$3" --out "$4" --quiet' "$n22" "$sabench" "$tmp/sh22a" "$tmp/sh22b" "$w/m22"
-done
+# (Not under the sanitizers: UBSan's vptr check itself needs a descriptor, and without one reports
+# every virtual call as "invalid vptr".)
+if [ -z "${ASAN_OPTIONS:-}" ]; then
+  for n22 in 5 6; do
+    holds 1 "$w" "" "Too many open files" -- \
+      bash -c 'ulimit -n "$0" && exec "$1" merge "$2" "$3" --out "$4" --quiet' "$n22" "$sabench" "$tmp/sh22a" "$tmp/sh22b" "$w/m22"
+  done
+fi
 # A sweep's log that is a hard link of a user's copy (cp -al, rsync --link-dest): a resume wrote
 # through it. The user's copy stays as it was.
 rm -rf "$tmp/hl22" && "$sabench" sweep "$tiny" --out "$tmp/hl22" --quiet >/dev/null 2>&1
