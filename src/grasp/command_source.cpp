@@ -98,6 +98,8 @@ CommandLog command_log_read(const std::string& path, double dt, double time_limi
   bool header = false;
   std::size_t cols = 5;
   std::string prev_t;  // the previous row's time as written
+  // The first cycle whose start a row has reached (LogReplay::next): of rows with one, the last applies.
+  const auto first_cycle = [dt](double t) { return std::ceil((t - kLogEps) / dt); };
   const auto fail = [&](const std::string& what) {
     throw InputError("command log " + text_cut(path, 400) + ":" + std::to_string(no) + ": " + what);
   };
@@ -168,8 +170,6 @@ CommandLog command_log_read(const std::string& path, double dt, double time_limi
       fail("t " + text_cut(f[0]) + " goes backwards (previous row t " + text_cut(prev_t) +
            "): expected non-decreasing times");
     prev_t = f[0];
-    // The first cycle whose start the row has reached (LogReplay::next): the last such row is what that cycle applies.
-    const auto first_cycle = [dt](double t) { return std::ceil((t - kLogEps) / dt); };
     if (dt > 0 && !rows.empty() && first_cycle(rows.back().t) == first_cycle(r.t)) rows.back() = r;
     else rows.push_back(r);
     if (r.t > time_limit) break;

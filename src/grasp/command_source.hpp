@@ -112,7 +112,8 @@ struct CommandLog {  // NOLINT(bugprone-exception-escape): its members' moves (j
 // kept, so a log's length does not set the work: of rows that first apply at one cycle the last
 // (the others are never applied), and reading stops after the first row past time_limit (it only
 // says the log goes on; the episode ends at time_limit). A replay of what is kept is the replay of
-// the whole file. time_limit < 0 reads the lines above the first row and that row only.
+// the whole file. time_limit = kLogHeaderOnly reads the lines above the first row and that row only.
+inline constexpr double kLogHeaderOnly = -1;
 CommandLog command_log_read(const std::string& path, double dt = 0,
                             double time_limit = std::numeric_limits<double>::infinity());
 std::vector<LogRow> command_log_load(const std::string& path);  // the rows of command_log_read

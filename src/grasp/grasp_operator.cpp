@@ -89,8 +89,8 @@ void flat(const nlohmann::json& j, const std::string& prefix, std::map<std::stri
 Config replay_config(const Config& given) {
   if (given_text(given, "operator.source", "grasp.source") != "replay") return given;
   const std::string path = given_text(given, "operator.log", "grasp.log");
-  if (path.empty()) return given;                        // replay_rows says what is missing
-  const CommandLog log = command_log_read(path, 0, -1);  // the lines above the rows: what it was given
+  if (path.empty()) return given;                                    // replay_rows says what is missing
+  const CommandLog log = command_log_read(path, 0, kLogHeaderOnly);  // what it was given
   if (!log.given.is_object()) return given;
   Config c = given;
   const std::string origin = "command log " + path + " (recorded)";

@@ -159,10 +159,11 @@ std::vector<std::string> attribute_values(const std::string& text, const std::st
 // regular file or directory is refused before MuJoCo opens it (a FIFO there hung the load for ever).
 void scene_files_check(const std::string& path) {
   const std::string base = fs::path(path).parent_path().string();
-  std::vector<std::string> todo{path}, dirs{""};
+  std::vector<std::string> scene_files{path};  // the scene and the files it includes, each once, as found
   std::set<std::string> seen{path};
-  for (std::size_t i = 0; i < todo.size(); ++i) {
-    std::ifstream in(todo[i]);
+  std::vector<std::string> dirs{""};  // where a file= is looked for: the scene's directory, its meshdir, ...
+  for (std::size_t i = 0; i < scene_files.size(); ++i) {
+    std::ifstream in(scene_files[i]);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     for (const char* d : {"meshdir", "texturedir", "assetdir"})
       for (const auto& v : attribute_values(text, d)) dirs.push_back(v);
@@ -172,10 +173,10 @@ void scene_files_check(const std::string& path) {
         const std::string f = (base.empty() ? "" : base + "/") + (dir.empty() ? "" : dir + "/") + v;
         const std::string kind = path_kind(f, /*follow=*/true);
         if (kind == "a regular file" && fs::path(f).extension() == ".xml" && seen.insert(f).second)
-          todo.push_back(f);  // an included file names files too
+          scene_files.push_back(f);  // an included file names files too
         else if (kind != "nothing" && kind != "a regular file" && kind != "a directory")
           throw InputError("key 'scene': scene '" + text_cut(path) + "': file '" + text_cut(f) + "' (named in '" +
-                           text_cut(todo[i]) + "') is " + kind + ": expected a regular file");
+                           text_cut(scene_files[i]) + "') is " + kind + ": expected a regular file");
       }
     }
   }

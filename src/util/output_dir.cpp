@@ -578,6 +578,12 @@ void refuse_sticky_other(const fs::path& p, const std::string& what) {
                    "', a directory with the sticky bit: only its owner may replace it; give another path");
 }
 
+// An existing output sabench could not put its finished result over: refused before the run.
+void refuse_unreplaceable(const fs::path& p, const std::string& what) {
+  refuse_mount_point(p, what);
+  refuse_sticky_other(p, what);
+}
+
 }  // namespace
 
 bool output_dir_exists(const std::string& dir, bool follow_link) {
@@ -599,8 +605,7 @@ void output_dir_check(const std::string& dir, OutputKind kind) {
       output_refuse_reference(dir, what);
       return;
     }
-    refuse_mount_point(normal_path(dir), what);
-    refuse_sticky_other(normal_path(dir), what);
+    refuse_unreplaceable(normal_path(dir), what);
     const std::string ref = reference_holding(dir);
     std::error_code ec;
     if (ref.empty() && fs::is_empty(normal_path(dir), ec)) return;
@@ -615,8 +620,7 @@ void output_dir_check(const std::string& dir, OutputKind kind) {
   const std::string what = "--out '" + dir + "'";
   if (!output_dir_exists(dir, /*follow_link=*/false)) return;
   const fs::path p = normal_path(dir);
-  refuse_mount_point(p, what);
-  refuse_sticky_other(p, what);
+  refuse_unreplaceable(p, what);
   const std::string f = foreign_entry(p);
   if (!f.empty())
     throw InputError(what + " is not empty and is not a sabench result (it holds '" + f +
@@ -648,8 +652,7 @@ void output_file_check(const std::string& path, const FileFormat& f, const std::
                      (p.filename() == f.ext ? " after a name (alone it is a hidden file's whole name)" : "") +
                      " (sabench writes " + f.name + " there)");
   if (st.type() == fs::file_type::not_found) return;
-  refuse_mount_point(p, what);
-  refuse_sticky_other(p, what);
+  refuse_unreplaceable(p, what);
   if (!file_has_format(p.string(), f))
     throw InputError(what + " exists and is not a file sabench wrote (not " + f.name + "): give another path");
 }
